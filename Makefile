@@ -1,0 +1,31 @@
+# The two commands a newcomer types: `make fly` and `make test`.
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: setup fly test lint bench clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+fly: $(STAMP)
+	$(VENV)/bin/hexafz fly
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check hexafz tests bench
+	$(VENV)/bin/mypy
+
+test: lint
+	$(VENV)/bin/hexafz check --strict fz/
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) bench/run.py
+
+clean:
+	rm -rf $(VENV) build *.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,3 @@
+from hexafz.cli import main
+
+main()
