@@ -11,6 +11,8 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[dev]'
+	# test-only reference engine; it pins numpy<2 in its metadata but runs on numpy 2
+	$(PY) -m pip install -q --no-deps 'pyfuzzylite==8.0.6'
 	touch $(STAMP)
 
 fly: $(STAMP)
