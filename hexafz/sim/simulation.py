@@ -1,0 +1,647 @@
+"""The simulated "+" hexacopter with an optional slung payload (PyBullet).
+
+Frames and signs (the flight controller relies on these; tests check each one):
+
+* World frame ENU: x east, y north, z up. Body frame FLU: x forward, y left, z up.
+* Euler angles (roll, pitch, yaw): ZYX, as ``pybullet.getEulerFromQuaternion``; roll about
+  body x, pitch about body y, yaw about z. Because body y points LEFT, a positive pitch
+  tips the NOSE DOWN (and accelerates the vehicle forward); a positive roll lifts the
+  left side (right side down, vehicle moves right, i.e. toward -y); positive yaw turns
+  the nose counter-clockwise seen from above (toward the left).
+* Rotors 0..5 = FRONT, RIGHT_FRONT, RIGHT_REAR, REAR, LEFT_REAR, LEFT_FRONT: clockwise
+  seen from above, at body azimuths 0, -60, -120, 180, +120, +60 degrees (counter-clockwise
+  from +x). Spin alternates starting with FRONT clockwise: ``ROTOR_SPIN`` = -1, +1, -1, +1,
+  -1, +1 (+1 = counter-clockwise seen from above). A rotor's reaction torque on the body
+  opposes its spin: ``ROTOR_REACTION`` = -ROTOR_SPIN, so a CW rotor yaws the body +z.
+* Extra thrust on one rotor at body position (x_i, y_i) gives body torque
+  (y_i * dT, -x_i * dT, reaction_i * torque_ratio * dT): FRONT pitches the nose up
+  (negative pitch acceleration), the RIGHT rotors roll negative, the LEFT rotors roll
+  positive, CW rotors (FRONT, RIGHT_REAR, LEFT_REAR) yaw positive.
+* Rotor command u in [0, 1] (clipped) is a fraction of maximum thrust; see airframe.py
+  for the motor model. ``hover_command()`` balances vehicle plus payload weight.
+
+The rotors start spinning at the hover speed (so a vehicle released at hover command
+holds altitude from t = 0). PyBullet's default linear/angular damping is zeroed on every
+body; damping comes only from the explicit drag model (body-axis linear + quadratic drag on
+the air-relative velocity, angular drag, and sphere drag on the payload).
+
+Faults end the run as data: ``step`` returns a :class:`Fault` (also ``sim.fault``) and
+later steps do no physics. Ground contact faster than ``limits.crash_speed`` (vertical),
+any contact with an obstacle, tilt beyond ``limits.max_tilt``, a non-finite state or
+command, and leaving the world bounds are faults. A gentle landing is not.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Any, Final
+
+import numpy as np
+import numpy.typing as npt
+import pybullet as p
+from hexafz.sim.scene import Obstacle, Scene
+from hexafz.sim.sensors import Sensor, SensorReadings
+from hexafz.sim.wind import WindField
+
+__all__ = [
+    "ROTOR_AZIMUTHS_RAD",
+    "ROTOR_NAMES",
+    "ROTOR_REACTION",
+    "ROTOR_SPIN",
+    "Fault",
+    "Simulation",
+    "VehicleState",
+]
+
+ROTOR_NAMES: Final = ("FRONT", "RIGHT_FRONT", "RIGHT_REAR", "REAR", "LEFT_REAR", "LEFT_FRONT")
+ROTOR_AZIMUTHS_RAD: Final = tuple(math.radians(a) for a in (0.0, -60.0, -120.0, 180.0,
+                                                            120.0, 60.0))
+ROTOR_SPIN: Final = (-1, +1, -1, +1, -1, +1)  # +1 = counter-clockwise seen from above
+ROTOR_REACTION: Final = tuple(-s for s in ROTOR_SPIN)  # sign of yaw reaction on the body
+
+Vec3 = tuple[float, float, float]
+_WORLD: Final = p.WORLD_FRAME
+_CELL: Final = 1.0  # m, grid cell of the obstacle proximity map
+
+
+@dataclass(frozen=True)
+class Fault:
+    """Why a run ended. kind: "crash", "flipped", "non-finite" or "out-of-bounds"."""
+
+    kind: str
+    reason: str
+    time: float
+
+    def __str__(self) -> str:
+        return self.reason
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    """True state. Positions/velocities world ENU; angular velocity in body axes (FLU).
+
+    quaternion is (x, y, z, w) body->world. Payload fields are None without a payload.
+    cable_length is the distance attach point <-> payload centre; cable_tension (N) is the
+    pull along the cable (for the rigid rod it may be negative: compression); swing_angle
+    is the cable's angle from the world vertical (rad).
+    """
+
+    time: float
+    position: Vec3
+    velocity: Vec3
+    quaternion: tuple[float, float, float, float]
+    euler: Vec3
+    angular_velocity: Vec3
+    rotor_speeds: tuple[float, ...]
+    wind: Vec3
+    payload_position: Vec3 | None
+    payload_velocity: Vec3 | None
+    cable_length: float | None
+    cable_tension: float | None
+    cable_slack: bool | None
+    swing_angle: float | None
+    fault: Fault | None
+
+
+def _rotation(qx: float, qy: float, qz: float, qw: float) -> tuple[float, ...]:
+    """Row-major body->world rotation matrix of a unit quaternion."""
+    xx, yy, zz = qx * qx, qy * qy, qz * qz
+    xy, xz, yz = qx * qy, qx * qz, qy * qz
+    wx, wy, wz = qw * qx, qw * qy, qw * qz
+    return (1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
+            2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
+            2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy))
+
+
+class Simulation:
+    """One simulated vehicle in its own PyBullet client (several may coexist).
+
+    ``hold_vehicle`` fixes the vehicle in place (a test stand: e.g. a pendulum rig).
+    """
+
+    def __init__(
+        self, scene: Scene, seed: int = 0, gui: bool = False, hold_vehicle: bool = False
+    ) -> None:
+        self.scene = scene
+        self.seed = seed
+        self.dt = scene.dt
+        self.time = 0.0
+        self.fault: Fault | None = None
+        self.steps = 0
+        self._hold = hold_vehicle
+        self._gui = gui
+        self._client = p.connect(p.GUI if gui else p.DIRECT)
+        if self._client < 0:
+            raise RuntimeError("could not connect to PyBullet" + (" GUI" if gui else ""))
+        self._closed = False
+        self._tension = 0.0
+        self._pay_force: Vec3 = (0.0, 0.0, 0.0)
+        try:
+            self._build()
+        except BaseException:
+            self.close()
+            raise
+        streams = np.random.SeedSequence(seed).spawn(4)
+        self._wind = WindField(scene.wind, self.dt, np.random.default_rng(streams[0]))
+        ss = scene.sensors
+        self._gps = Sensor(ss.gps, np.random.default_rng(streams[1]))
+        self._euler = Sensor(ss.euler, np.random.default_rng(streams[2]))
+        self._accel = Sensor(ss.accelerometer, np.random.default_rng(streams[3]))
+        self._rated = [s for s in (self._gps, self._euler, self._accel) if s.period is not None]
+        self._read_state()
+        self._v_prev = self._v
+        self._pv_prev = self._pv
+        self._sample_due(force=True)
+
+    # ------------------------------------------------------------------------- building
+    def _build(self) -> None:
+        sc, af, pl, cid = self.scene, self.scene.airframe, self.scene.payload, self._client
+        if self._gui:
+            p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=cid)
+        p.setGravity(0.0, 0.0, -sc.gravity, physicsClientId=cid)
+        p.setTimeStep(self.dt, physicsClientId=cid)
+        p.setPhysicsEngineParameter(deterministicOverlappingPairs=1, physicsClientId=cid)
+        self._ground = -1
+        if sc.world.ground:
+            col = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=cid)
+            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[200, 200, 0.005],
+                                      visualFramePosition=[0, 0, -0.005],
+                                      rgbaColor=[0.45, 0.6, 0.35, 1], physicsClientId=cid)
+            self._ground = p.createMultiBody(0, col, vis, physicsClientId=cid)
+        self._obstacles = self._build_obstacles(sc.world.obstacles)
+        self._near = self._proximity_map(sc.world.obstacles, af.radius + 0.3)
+
+        # Vehicle: a disc for collisions; mass and inertia straight from the airframe.
+        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=af.radius, height=af.height,
+                                     physicsClientId=cid)
+        vis = self._vehicle_visual()
+        yaw_q = p.getQuaternionFromEuler([0.0, 0.0, sc.start_yaw])
+        base_mass = 0.0 if self._hold else af.mass
+        kw: dict[str, Any] = {}
+        self._rigid = pl.model == "rigid"
+        self._elastic = pl.model == "elastic"
+        if self._rigid:
+            # Massless rigid rod as a spherical joint at the attach point: exact cable
+            # length (reduced coordinates) and cheaper than a point-to-point constraint.
+            pcol = p.createCollisionShape(p.GEOM_SPHERE, radius=pl.radius,
+                                          collisionFramePosition=[0, 0, -pl.cable_length],
+                                          physicsClientId=cid)
+            pvis = p.createVisualShape(p.GEOM_SPHERE, radius=pl.radius,
+                                       visualFramePosition=[0, 0, -pl.cable_length],
+                                       rgbaColor=[0.8, 0.3, 0.1, 1], physicsClientId=cid)
+            kw = {
+                "linkMasses": [pl.mass], "linkCollisionShapeIndices": [pcol],
+                "linkVisualShapeIndices": [pvis], "linkPositions": [list(pl.attach_point)],
+                "linkOrientations": [[0, 0, 0, 1]],
+                "linkInertialFramePositions": [[0, 0, -pl.cable_length]],
+                "linkInertialFrameOrientations": [[0, 0, 0, 1]], "linkParentIndices": [0],
+                "linkJointTypes": [p.JOINT_SPHERICAL], "linkJointAxis": [[0, 0, 1]],
+            }
+        self._veh = p.createMultiBody(base_mass, col, vis, list(sc.start_position), yaw_q,
+                                      physicsClientId=cid, **kw)
+        if base_mass > 0.0:
+            p.changeDynamics(self._veh, -1, localInertiaDiagonal=list(af.inertia),
+                             physicsClientId=cid)
+        p.changeDynamics(self._veh, -1, linearDamping=0.0, angularDamping=0.0,
+                         physicsClientId=cid)
+        self._pay = -1
+        if self._rigid:
+            p.changeDynamics(self._veh, 0, linearDamping=0.0, angularDamping=0.0,
+                             jointDamping=0.0, physicsClientId=cid)
+            # Spherical joints carry a default motor; zero force makes the joint free.
+            p.setJointMotorControlMultiDof(self._veh, 0, p.POSITION_CONTROL,
+                                           targetPosition=[0, 0, 0, 1], positionGain=0.0,
+                                           velocityGain=0.0, force=[0.0, 0.0, 0.0],
+                                           physicsClientId=cid)
+        elif self._elastic:
+            stretch = pl.mass * sc.gravity / pl.stiffness  # static equilibrium
+            r = _rotation(*yaw_q)
+            a = pl.attach_point
+            ax = sc.start_position[0] + r[0] * a[0] + r[1] * a[1] + r[2] * a[2]
+            ay = sc.start_position[1] + r[3] * a[0] + r[4] * a[1] + r[5] * a[2]
+            az = sc.start_position[2] + r[6] * a[0] + r[7] * a[1] + r[8] * a[2]
+            pcol = p.createCollisionShape(p.GEOM_SPHERE, radius=pl.radius, physicsClientId=cid)
+            pvis = p.createVisualShape(p.GEOM_SPHERE, radius=pl.radius,
+                                       rgbaColor=[0.8, 0.3, 0.1, 1], physicsClientId=cid)
+            self._pay = p.createMultiBody(pl.mass, pcol, pvis,
+                                          [ax, ay, az - pl.cable_length - stretch],
+                                          physicsClientId=cid)
+            p.changeDynamics(self._pay, -1, linearDamping=0.0, angularDamping=0.0,
+                             physicsClientId=cid)
+            p.setCollisionFilterPair(self._veh, self._pay, -1, -1, 0, physicsClientId=cid)
+
+        # Motor and rotor geometry, cached as plain floats for the hot loop.
+        self._k = af.thrust_constant
+        self._omega = [af.hover_rotor_speed(pl.carried_mass, sc.gravity)] * 6
+        self._omega_cmd = list(self._omega)
+        self._alpha = 1.0 - math.exp(-self.dt / af.motor_time_constant)
+        self._rx = tuple(af.arm_length * math.cos(a) for a in ROTOR_AZIMUTHS_RAD)
+        self._ry = tuple(af.arm_length * math.sin(a) for a in ROTOR_AZIMUTHS_RAD)
+        self._rq = tuple(r * af.torque_ratio for r in ROTOR_REACTION)
+        self._pay_drag = 0.5 * sc.world.air_density * pl.drag_coefficient * math.pi \
+            * pl.radius**2 if pl.active else 0.0
+
+    def _build_obstacles(self, obstacles: Sequence[Obstacle]) -> int:
+        """All obstacles as one static compound body (many bodies slow every step)."""
+        if not obstacles:
+            return -1
+        types, radii, halves, lengths, poss, orns, colours = [], [], [], [], [], [], []
+        for ob in obstacles:
+            x, y = ob.position
+            if ob.type == "tree":
+                types.append(p.GEOM_CYLINDER)
+                radii.append(ob.trunk_radius)
+                halves.append([0.0, 0.0, 0.0])
+                lengths.append(ob.height)
+                poss.append([x, y, 0.5 * ob.height])
+                orns.append([0.0, 0.0, 0.0, 1.0])
+                colours.append([0.45, 0.3, 0.15, 1.0])
+                if ob.canopy_radius > 0.0:
+                    types.append(p.GEOM_SPHERE)
+                    radii.append(ob.canopy_radius)
+                    halves.append([0.0, 0.0, 0.0])
+                    lengths.append(0.0)
+                    poss.append([x, y, ob.height])
+                    orns.append([0.0, 0.0, 0.0, 1.0])
+                    colours.append([0.15, 0.5, 0.2, 1.0])
+            else:
+                types.append(p.GEOM_BOX)
+                radii.append(0.0)
+                halves.append([0.5 * s for s in ob.size])
+                lengths.append(0.0)
+                poss.append([x, y, 0.5 * ob.size[2]])
+                orns.append(list(p.getQuaternionFromEuler([0.0, 0.0, ob.yaw])))
+                colours.append([0.6, 0.6, 0.62, 1.0])
+        cid = self._client
+        col = p.createCollisionShapeArray(types, radii=radii, halfExtents=halves,
+                                          lengths=lengths, collisionFramePositions=poss,
+                                          collisionFrameOrientations=orns,
+                                          physicsClientId=cid)
+        vis = p.createVisualShapeArray(types, radii=radii, halfExtents=halves, lengths=lengths,
+                                       visualFramePositions=poss,
+                                       visualFrameOrientations=orns, rgbaColors=colours,
+                                       physicsClientId=cid)
+        return int(p.createMultiBody(0, col, vis, physicsClientId=cid))
+
+    @staticmethod
+    def _proximity_map(obstacles: Sequence[Obstacle], margin: float) -> dict[tuple[int, int],
+                                                                              float]:
+        """Grid cells near an obstacle -> height below which contacts must be queried.
+        Far from everything the step skips the contact query (a few microseconds)."""
+        near: dict[tuple[int, int], float] = {}
+        for ob in obstacles:
+            lo, hi = ob.aabb()
+            top = hi[2] + margin
+            for i in range(math.floor((lo[0] - margin) / _CELL),
+                           math.floor((hi[0] + margin) / _CELL) + 1):
+                for j in range(math.floor((lo[1] - margin) / _CELL),
+                               math.floor((hi[1] + margin) / _CELL) + 1):
+                    near[(i, j)] = max(near.get((i, j), -math.inf), top)
+        return near
+
+    def _vehicle_visual(self) -> int:
+        af = self.scene.airframe
+        types, radii, halves, lengths, poss, orns, colours = [], [], [], [], [], [], []
+        types.append(p.GEOM_CYLINDER)
+        radii.append(0.09)
+        halves.append([0.0, 0.0, 0.0])
+        lengths.append(0.05)
+        poss.append([0.0, 0.0, 0.0])
+        orns.append([0.0, 0.0, 0.0, 1.0])
+        colours.append([0.2, 0.2, 0.2, 1.0])
+        for i, az in enumerate(ROTOR_AZIMUTHS_RAD):
+            c, s = math.cos(az), math.sin(az)
+            types.append(p.GEOM_BOX)
+            radii.append(0.0)
+            halves.append([0.5 * af.arm_length, 0.012, 0.01])
+            lengths.append(0.0)
+            poss.append([0.5 * af.arm_length * c, 0.5 * af.arm_length * s, 0.0])
+            orns.append(list(p.getQuaternionFromEuler([0.0, 0.0, az])))
+            colours.append([0.85, 0.1, 0.1, 1.0] if i == 0 else [0.3, 0.3, 0.3, 1.0])
+            types.append(p.GEOM_CYLINDER)
+            radii.append(0.12)
+            halves.append([0.0, 0.0, 0.0])
+            lengths.append(0.005)
+            poss.append([af.arm_length * c, af.arm_length * s, 0.03])
+            orns.append([0.0, 0.0, 0.0, 1.0])
+            colours.append([0.2, 0.4, 0.9, 0.5] if ROTOR_SPIN[i] > 0 else [0.9, 0.8, 0.2, 0.5])
+        return int(p.createVisualShapeArray(types, radii=radii, halfExtents=halves,
+                                            lengths=lengths, visualFramePositions=poss,
+                                            visualFrameOrientations=orns, rgbaColors=colours,
+                                            physicsClientId=self._client))
+
+    # ---------------------------------------------------------------------- state reads
+    def _read_state(self) -> None:
+        cid = self._client
+        pos, orn = p.getBasePositionAndOrientation(self._veh, cid)
+        lin, ang = p.getBaseVelocity(self._veh, cid)
+        self._p, self._q, self._v, self._w = pos, orn, lin, ang
+        self._pp: Vec3 = (0.0, 0.0, 0.0)
+        self._pv: Vec3 = (0.0, 0.0, 0.0)
+        if self._rigid:
+            ls = p.getLinkState(self._veh, 0, 1, physicsClientId=cid)
+            self._pp, self._pv = ls[0], ls[6]
+        elif self._elastic:
+            self._pp = p.getBasePositionAndOrientation(self._pay, cid)[0]
+            self._pv = p.getBaseVelocity(self._pay, cid)[0]
+
+    # ----------------------------------------------------------------------------- API
+    @property
+    def client_id(self) -> int:
+        return int(self._client)
+
+    def hover_command(self) -> float:
+        """Rotor command (all six) that balances vehicle plus payload weight."""
+        return self.scene.hover_command()
+
+    def step(self, commands: Sequence[float], n_steps: int = 1) -> Fault | None:
+        """Hold ``commands`` (six fractions of max thrust, clipped to [0, 1]) for ``n_steps``
+        physics steps. Returns the fault that ended the run, if any (also ``self.fault``)."""
+        if self._closed:
+            raise RuntimeError("simulation is closed")
+        if len(commands) != 6:
+            raise ValueError(f"expected 6 rotor commands, got {len(commands)}")
+        if self.fault is not None:
+            return self.fault
+        af = self.scene.airframe
+        wmin, wmax = af.omega_min, af.omega_max
+        wc = self._omega_cmd
+        for i, u in enumerate(commands):
+            u = float(u)
+            if not math.isfinite(u):
+                return self._set_fault("non-finite", f"non-finite rotor command {i}: {u}")
+            u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+            w = math.sqrt(u) * wmax
+            wc[i] = wmin if w < wmin else (wmax if w > wmax else w)
+        for _ in range(n_steps):
+            if self._physics_step():
+                break
+        return self.fault
+
+    def _physics_step(self) -> bool:
+        """One physics step; True if a fault ended the run. The hot path: plain floats,
+        cached ids, one force and one torque call on the vehicle."""
+        cid, veh = self._client, self._veh
+        af, pl = self.scene.airframe, self.scene.payload
+        # Motors: exact first-order lag toward the held command, then thrust and torques.
+        alpha, k = self._alpha, self._k
+        om, wc = self._omega, self._omega_cmd
+        fz = tx = ty = tz = 0.0
+        rx, ry, rq = self._rx, self._ry, self._rq
+        for i in range(6):
+            w = om[i] + alpha * (wc[i] - om[i])
+            om[i] = w
+            t = k * w * w
+            fz += t
+            tx += ry[i] * t
+            ty -= rx[i] * t
+            tz += rq[i] * t
+        wind = self._wind.step()
+        qx, qy, qz, qw = self._q
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(qx, qy, qz, qw)
+        px, py, pz = self._p
+        vx, vy, vz = self._v
+        # Body drag on the air-relative velocity, in body axes.
+        ux, uy, uz = vx - wind[0], vy - wind[1], vz - wind[2]
+        bx = r0 * ux + r3 * uy + r6 * uz
+        by = r1 * ux + r4 * uy + r7 * uz
+        bz = r2 * ux + r5 * uy + r8 * uz
+        cl, cq = af.drag_linear, af.drag_quadratic
+        fbx = -(cl[0] + cq[0] * abs(bx)) * bx
+        fby = -(cl[1] + cq[1] * abs(by)) * by
+        fbz = -(cl[2] + cq[2] * abs(bz)) * bz + fz
+        wx, wy, wz = self._w
+        ca = af.drag_angular
+        tbx = tx - ca[0] * (r0 * wx + r3 * wy + r6 * wz)
+        tby = ty - ca[1] * (r1 * wx + r4 * wy + r7 * wz)
+        tbz = tz - ca[2] * (r2 * wx + r5 * wy + r8 * wz)
+        fx = r0 * fbx + r1 * fby + r2 * fbz
+        fy = r3 * fbx + r4 * fby + r5 * fbz
+        fzw = r6 * fbx + r7 * fby + r8 * fbz
+        mx = r0 * tbx + r1 * tby + r2 * tbz
+        my = r3 * tbx + r4 * tby + r5 * tbz
+        mz = r6 * tbx + r7 * tby + r8 * tbz
+        if self._rigid or self._elastic:
+            ppx, ppy, ppz = self._pp
+            pvx, pvy, pvz = self._pv
+            cd = self._pay_drag
+            if cd > 0.0:
+                ax_, ay_, az_ = pvx - wind[0], pvy - wind[1], pvz - wind[2]
+                s = -cd * math.sqrt(ax_ * ax_ + ay_ * ay_ + az_ * az_)
+                gx, gy, gz = s * ax_, s * ay_, s * az_
+            else:
+                gx = gy = gz = 0.0
+            if self._elastic:
+                a = pl.attach_point
+                # Attach point offset (world axes) and velocity.
+                ox = r0 * a[0] + r1 * a[1] + r2 * a[2]
+                oy = r3 * a[0] + r4 * a[1] + r5 * a[2]
+                oz = r6 * a[0] + r7 * a[1] + r8 * a[2]
+                dx, dy, dz = ppx - px - ox, ppy - py - oy, ppz - pz - oz
+                length = math.sqrt(dx * dx + dy * dy + dz * dz)
+                tension = 0.0
+                if length > pl.cable_length:
+                    avx = vx + wy * oz - wz * oy
+                    avy = vy + wz * ox - wx * oz
+                    avz = vz + wx * oy - wy * ox
+                    rate = (dx * (pvx - avx) + dy * (pvy - avy) + dz * (pvz - avz)) / length
+                    tension = pl.stiffness * (length - pl.cable_length) + pl.damping * rate
+                    if tension < 0.0:  # a cable cannot push
+                        tension = 0.0
+                self._tension = tension
+                if tension > 0.0:
+                    s = tension / length
+                    cx, cy, cz = s * dx, s * dy, s * dz  # pull on the vehicle, toward payload
+                    fx += cx
+                    fy += cy
+                    fzw += cz
+                    mx += oy * cz - oz * cy
+                    my += oz * cx - ox * cz
+                    mz += ox * cy - oy * cx
+                    gx -= cx
+                    gy -= cy
+                    gz -= cz
+                if gx or gy or gz:
+                    p.applyExternalForce(self._pay, -1, (gx, gy, gz), self._pp, _WORLD, cid)
+            elif gx or gy or gz:
+                p.applyExternalForce(veh, 0, (gx, gy, gz), self._pp, _WORLD, cid)
+            self._pay_force = (gx, gy, gz)
+        p.applyExternalForce(veh, -1, (fx, fy, fzw), self._p, _WORLD, cid)
+        p.applyExternalTorque(veh, -1, (mx, my, mz), _WORLD, cid)
+        p.stepSimulation(cid)
+        self.steps += 1
+        self.time = self.steps * self.dt
+        self._v_prev, self._pv_prev = self._v, self._pv
+        self._read_state()
+        return self._check_faults()
+
+    def _check_faults(self) -> bool:
+        px, py, pz = self._p
+        vx, vy, vz = self._v
+        wx, wy, wz = self._w
+        qx, qy = self._q[0], self._q[1]
+        s = px + py + pz + vx + vy + vz + wx + wy + wz + self._pp[2] + self._pv[2]
+        if s - s != 0.0:  # NaN or infinity anywhere makes this NaN
+            return self._set_fault("non-finite", "non-finite state") is not None
+        lo, hi = self.scene.world.bounds_min, self.scene.world.bounds_max
+        if not (lo[0] <= px <= hi[0] and lo[1] <= py <= hi[1] and lo[2] <= pz <= hi[2]):
+            return self._set_fault("out-of-bounds", f"left world bounds at ({px:.1f}, "
+                                   f"{py:.1f}, {pz:.1f})") is not None
+        cos_tilt = 1.0 - 2.0 * (qx * qx + qy * qy)
+        lim = self.scene.limits
+        if cos_tilt < math.cos(lim.max_tilt):
+            tilt = math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt))))
+            return self._set_fault("flipped", f"flipped: tilt {tilt:.0f}° > "
+                                   f"{math.degrees(lim.max_tilt):.0f}°") is not None
+        af = self.scene.airframe
+        top = self._near.get((math.floor(px / _CELL), math.floor(py / _CELL)))
+        if pz < af.radius + 0.3 or (top is not None and pz < top):
+            for c in p.getContactPoints(bodyA=self._veh, linkIndexA=-1,
+                                        physicsClientId=self._client):
+                pv = self._v_prev
+                if c[2] == self._ground:
+                    descent = -pv[2]
+                    if descent > lim.crash_speed:
+                        return self._set_fault("crash", f"crash: hit ground at "
+                                               f"{descent:.1f} m/s") is not None
+                elif c[2] == self._obstacles:
+                    speed = math.sqrt(pv[0] ** 2 + pv[1] ** 2 + pv[2] ** 2)
+                    return self._set_fault("crash", f"crash: hit obstacle at "
+                                           f"({px:.1f}, {py:.1f}, {pz:.1f}), "
+                                           f"{speed:.1f} m/s") is not None
+        if self.time >= self._due:
+            self._sample_due()
+        return False
+
+    def _set_fault(self, kind: str, reason: str) -> Fault:
+        self.fault = Fault(kind, reason, self.time)
+        return self.fault
+
+    # ------------------------------------------------------------------------- sensors
+    def _true_accel_body(self) -> Vec3:
+        """Specific force a - g in body axes from the last step's velocity change."""
+        v, v0, dt, g = self._v, self._v_prev, self.dt, self.scene.gravity
+        ax, ay, az = (v[0] - v0[0]) / dt, (v[1] - v0[1]) / dt, (v[2] - v0[2]) / dt + g
+        r = _rotation(*self._q)
+        return (r[0] * ax + r[3] * ay + r[6] * az,
+                r[1] * ax + r[4] * ay + r[7] * az,
+                r[2] * ax + r[5] * ay + r[8] * az)
+
+    def _true_euler(self) -> Vec3:
+        e = p.getEulerFromQuaternion(self._q, physicsClientId=self._client)
+        return (e[0], e[1], e[2])
+
+    def _sample_due(self, force: bool = False) -> None:
+        t = self.time
+        for s in self._rated:
+            if force or t >= s.next_time - 1e-12:
+                if s is self._gps:
+                    s.sample(self._p, t)
+                elif s is self._euler:
+                    s.sample(self._true_euler(), t)
+                else:
+                    s.sample(self._true_accel_body(), t)
+        self._due = min((s.next_time for s in self._rated), default=math.inf) - 1e-12
+
+    def sensors(self) -> SensorReadings:
+        """Sensor readings now (noise, bias and sample-and-hold per the scene)."""
+        e = self._euler.read(self._true_euler)
+        e = (e[0], e[1], math.atan2(math.sin(e[2]), math.cos(e[2])))
+        acc = self._accel.read(self._true_accel_body)
+        return SensorReadings(self.time, self._gps.read(lambda: self._p), e, acc)
+
+    # --------------------------------------------------------------------------- state
+    def state(self) -> VehicleState:
+        r = _rotation(*self._q)
+        w = self._w
+        w_body = (r[0] * w[0] + r[3] * w[1] + r[6] * w[2],
+                  r[1] * w[0] + r[4] * w[1] + r[7] * w[2],
+                  r[2] * w[0] + r[5] * w[1] + r[8] * w[2])
+        pl = self.scene.payload
+        pp = pv = None
+        length = tension = swing = None
+        slack = None
+        if pl.active:
+            pp, pv = self._pp, self._pv
+            a = pl.attach_point
+            ax = self._p[0] + r[0] * a[0] + r[1] * a[1] + r[2] * a[2]
+            ay = self._p[1] + r[3] * a[0] + r[4] * a[1] + r[5] * a[2]
+            az = self._p[2] + r[6] * a[0] + r[7] * a[1] + r[8] * a[2]
+            d = (pp[0] - ax, pp[1] - ay, pp[2] - az)
+            length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+            swing = math.acos(max(-1.0, min(1.0, -d[2] / length))) if length > 0 else 0.0
+            if self._elastic:
+                tension = self._tension if self.steps else pl.mass * self.scene.gravity
+                slack = tension <= 0.0
+            else:
+                tension = self._rigid_tension(d, length)
+                slack = False
+        return VehicleState(
+            time=self.time, position=self._p, velocity=self._v,
+            quaternion=self._q, euler=self._true_euler(), angular_velocity=w_body,
+            rotor_speeds=tuple(self._omega), wind=self._wind.current,
+            payload_position=pp, payload_velocity=pv, cable_length=length,
+            cable_tension=tension, cable_slack=slack, swing_angle=swing, fault=self.fault,
+        )
+
+    def _rigid_tension(self, d: Vec3, length: float) -> float:
+        """Rod force on the payload from its momentum balance over the last step:
+        F_rod = m (a - g) - F_drag; tension is its component pulling toward the vehicle."""
+        pl, g = self.scene.payload, self.scene.gravity
+        if self.steps == 0:
+            return pl.mass * g
+        v, v0, dt = self._pv, self._pv_prev, self.dt
+        f = self._pay_force
+        rod = (pl.mass * (v[0] - v0[0]) / dt - f[0],
+               pl.mass * (v[1] - v0[1]) / dt - f[1],
+               pl.mass * ((v[2] - v0[2]) / dt + g) - f[2])
+        return -(rod[0] * d[0] + rod[1] * d[1] + rod[2] * d[2]) / length
+
+    # -------------------------------------------------------------------------- camera
+    def camera_image(self, width: int | None = None,
+                     height: int | None = None) -> npt.NDArray[np.uint8]:
+        """RGB image (height x width x 3, uint8) from a camera on the nose, looking
+        forward and ``sensors.camera.tilt`` rad down. Costly (tens of ms): call rarely."""
+        cam = self.scene.sensors.camera
+        w = width or cam.width
+        h = height or cam.height
+        r = _rotation(*self._q)
+        ct, st = math.cos(cam.tilt), math.sin(cam.tilt)
+        fwd_b, up_b, mount = (ct, 0.0, -st), (st, 0.0, ct), (0.12, 0.0, -0.06)
+
+        def world(v: Vec3) -> list[float]:
+            return [r[0] * v[0] + r[1] * v[1] + r[2] * v[2],
+                    r[3] * v[0] + r[4] * v[1] + r[5] * v[2],
+                    r[6] * v[0] + r[7] * v[1] + r[8] * v[2]]
+
+        m, f = world(mount), world(fwd_b)
+        eye = [self._p[0] + m[0], self._p[1] + m[1], self._p[2] + m[2]]
+        target = [eye[0] + f[0], eye[1] + f[1], eye[2] + f[2]]
+        cid = self._client
+        view = p.computeViewMatrix(eye, target, world(up_b), physicsClientId=cid)
+        proj = p.computeProjectionMatrixFOV(math.degrees(cam.fov), w / h, 0.05, 200.0,
+                                            physicsClientId=cid)
+        renderer = p.ER_BULLET_HARDWARE_OPENGL if self._gui else p.ER_TINY_RENDERER
+        img = p.getCameraImage(w, h, view, proj, renderer=renderer, physicsClientId=cid)
+        rgba = np.asarray(img[2], dtype=np.uint8).reshape(h, w, 4)
+        return np.ascontiguousarray(rgba[:, :, :3])
+
+    # ------------------------------------------------------------------------ lifetime
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            p.disconnect(physicsClientId=self._client)
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def __enter__(self) -> Simulation:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
