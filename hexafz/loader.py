@@ -15,7 +15,7 @@ from pathlib import Path
 from hexafz import ast
 from hexafz import model as m
 from hexafz.diagnostics import Diagnostic, Related, did_you_mean, has_errors
-from hexafz.discover import ControllerFiles, files_for, role_of
+from hexafz.discover import ControllerFiles, files_for, sibling
 from hexafz.parse import parse
 from hexafz.source import SourceError, SourceFile, Span
 
@@ -80,6 +80,8 @@ class _Loader:
         self.var_order: list[str] = []
         self.rules: list[ast.RuleDef] = []
         self.settings: list[ast.Decl] = []
+        #: (variable, term) whose definition was broken: rules naming them get no second error
+        self.broken: set[tuple[str, str]] = set()
 
     def emit(self, code: str, message: str, span: Span, hint: str | None = None,
              related: Iterable[Related] = ()) -> None:
@@ -204,6 +206,11 @@ class _Loader:
                 self.rules.append(st)
             elif isinstance(st, ast.Decl):
                 self.settings.append(st)
+            elif isinstance(st, ast.TermDef) and not st.params:
+                # 'R3 iff x is A': a rule whose 'if' is misspelt reads as NAME NAME NAME
+                self.emit("E100", f"unexpected name '{st.term.text}'; expected 'if'",
+                          st.term.span, did_you_mean(st.term.text, ["if"]) or
+                          "a rule reads 'NAME if var is TERM then out is TERM'")
             elif isinstance(st, ast.TermDef):
                 where = "the [inputs] or [outputs] section" if in_single else "an _i_ or _o_ file"
                 self.emit("E102", "a membership function among the rules", st.span,
@@ -345,6 +352,8 @@ class _Loader:
             shape = self.build_shape(td, vb.role, settings)
             if shape is not None:
                 terms.append(m.Term(td.term.text, shape, td.span))
+            else:
+                self.broken.add((vb.name.text, td.term.text))
         if not terms:
             return None
         declared = universe is not None
@@ -500,6 +509,8 @@ class _Loader:
     def resolve_term(self, e: ast.Premise, var: m.Variable, vi: int) -> m.Is | None:
         names = [t.name for t in var.terms]
         if e.term.text not in names:
+            if (var.name, e.term.text) in self.broken:
+                return None
             self.emit("E201", f"'{var.name}' has no term '{e.term.text}'", e.term.span,
                       did_you_mean(e.term.text, names) or "terms: " + ", ".join(names))
             return None
@@ -520,6 +531,8 @@ class _Loader:
         var = outputs[out_ix[name]]
         names = [t.name for t in var.terms]
         if c.term.text not in names:
+            if (name, c.term.text) in self.broken:
+                return None
             self.emit("E201", f"'{name}' has no term '{c.term.text}'", c.term.span,
                       did_you_mean(c.term.text, names) or "terms: " + ", ".join(names))
             return None
@@ -575,8 +588,8 @@ def load_path(path: str | Path) -> list[LoadResult]:
         for o in orphans:
             results.append(LoadResult(
                 files_for(o), None,
-                [Diagnostic("E005", f"no rule file {Path(o).name.replace('_' + (role_of(o) or '') + '_', '_r_')} "
-                            "beside this file", Span.whole_file(o))]))
+                [Diagnostic("E005", f"no rule file {Path(sibling(o, 'r')).name} beside this file",
+                            Span.whole_file(o))]))
         if not found and not orphans:
             results.append(LoadResult(
                 ControllerFiles(p.name, str(p)), None,

@@ -117,7 +117,7 @@ class SourceFile:
     def snippet(self, span: Span) -> str:
         """The span's first line with a caret line under it."""
         text = self.line_text(span.line)
-        if not text and span.line > 1 and span.column == 1:
+        if not text:
             return ""
         width = (
             max(1, span.end_column - span.column) if span.end_line == span.line else

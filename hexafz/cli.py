@@ -1,0 +1,96 @@
+"""The command line: parse options, call one library function, map the result to an exit code.
+
+Exit codes everywhere: 0 success, 1 a finding or a failed mission, 2 usage or I/O trouble.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from hexafz import __version__
+from hexafz.report import FORMATS, list_codes, render
+
+
+class UserError(click.ClickException):
+    """A mistake of the user's: one line on stderr, exit code 2, no traceback."""
+
+    exit_code = 2
+
+    def show(self, file: object = None) -> None:
+        click.echo(f"hexafz: error: {self.message}", err=True)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="hexafz")
+def main() -> None:
+    """Design, check, compile and fly fuzzy-logic controllers for multirotors."""
+
+
+@main.command("check")
+@click.argument("paths", nargs=-1, type=click.Path())
+@click.option("--inputs", "inputs", type=click.Path(), help="Input variables file (_i_).")
+@click.option("--outputs", "outputs", type=click.Path(), help="Output variables file (_o_).")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
+              help="Output format (default text, or [tool.hexafz] format).")
+@click.option("--strict", is_flag=True, default=None, help="Warnings fail too (exit 1).")
+@click.option("--select", default=None, help="Only codes starting with these, comma-separated.")
+@click.option("--ignore", default=None, help="Skip codes starting with these, comma-separated.")
+@click.option("--list-codes", is_flag=True, help="Document every diagnostic code and exit.")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
+              help="Write the report to a file instead of stdout.")
+def check_cmd(paths: tuple[str, ...], inputs: str | None, outputs: str | None,
+              fmt: str | None, strict: bool | None, select: str | None, ignore: str | None,
+              list_codes: bool, output: str | None) -> None:
+    """Check .fz controllers: a file (siblings found beside it), a directory, or several."""
+    from hexafz.lint import _codes, find_config, lint
+
+    if list_codes:
+        click.echo(_list_codes(), nl=False)
+        return
+    if not paths:
+        raise UserError("no path given: hexafz check PATH ... (a .fz file or a directory)")
+    config, _ = find_config()
+    fmt = fmt or (config.format if config.format in FORMATS else "text")
+    run = lint(paths, inputs=inputs, outputs=outputs,
+               select=_codes(select) if select is not None else config.select,
+               ignore=_codes(ignore) if ignore is not None else config.ignore)
+    text = render(fmt, run.diagnostics, run.sources)
+    if output:
+        try:
+            Path(output).write_text(text, encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"cannot write {output}: {exc.strerror}") from None
+    else:
+        click.echo(text, nl=False)
+    if fmt == "text":
+        errors = sum(d.severity.value == "error" for d in run.diagnostics)
+        warnings = sum(d.severity.value == "warning" for d in run.diagnostics)
+        n = len(run.results)
+        click.echo(f"{n} controller{'s' * (n != 1)} checked: {errors} error"
+                   f"{'s' * (errors != 1)}, {warnings} warning{'s' * (warnings != 1)}", err=True)
+    sys.exit(run.exit_code(strict if strict is not None else config.strict))
+
+
+def _list_codes() -> str:
+    return list_codes()
+
+
+def _register_optional() -> None:
+    """Commands whose modules are built elsewhere in the tree register themselves here."""
+    try:
+        from hexafz.cli_numeric import (  # type: ignore[import-not-found,unused-ignore]  # written alongside
+            compile_cmd,
+            eval_cmd,
+            surface_cmd,
+        )
+    except ImportError:
+        return
+    main.add_command(eval_cmd, "eval")
+    main.add_command(compile_cmd, "compile")
+    main.add_command(surface_cmd, "surface")
+
+
+_register_optional()
