@@ -155,6 +155,19 @@ class Simulation:
         self._v_prev = self._v
         self._pv_prev = self._pv
         self._sample_due(force=True)
+        sc, af, pl = scene, scene.airframe, scene.payload
+        # Constants of the hot loop, unpacked once per step() call.
+        self._hot = (
+            self._client, self._veh, self._pay, p.applyExternalForce, p.applyExternalTorque,
+            p.stepSimulation, p.getBasePositionAndOrientation, p.getBaseVelocity,
+            p.getLinkState, p.getContactPoints, self.dt, self._alpha, self._k,
+            *self._rx, *self._ry, *self._rq, *af.drag_linear, *af.drag_quadratic,
+            *af.drag_angular, self._rigid, self._elastic, pl.active, self._pay_drag,
+            *pl.attach_point, pl.cable_length, pl.stiffness, pl.damping, self._wind.step,
+            self._wind.gusty, *sc.world.bounds_min, *sc.world.bounds_max,
+            math.cos(sc.limits.max_tilt), sc.limits.crash_speed, self._near, af.radius + 0.3,
+            self._ground, self._obstacles,
+        )
 
     # ------------------------------------------------------------------------- building
     def _build(self) -> None:
@@ -376,145 +389,174 @@ class Simulation:
             u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
             w = math.sqrt(u) * wmax
             wc[i] = wmin if w < wmin else (wmax if w > wmax else w)
-        for _ in range(n_steps):
-            if self._physics_step():
-                break
+        self._run(n_steps)
         return self.fault
 
-    def _physics_step(self) -> bool:
-        """One physics step; True if a fault ended the run. The hot path: plain floats,
-        cached ids, one force and one torque call on the vehicle."""
-        cid, veh = self._client, self._veh
-        af, pl = self.scene.airframe, self.scene.payload
-        # Motors: exact first-order lag toward the held command, then thrust and torques.
-        alpha, k = self._alpha, self._k
-        om, wc = self._omega, self._omega_cmd
-        fz = tx = ty = tz = 0.0
-        rx, ry, rq = self._rx, self._ry, self._rq
-        for i in range(6):
-            w = om[i] + alpha * (wc[i] - om[i])
-            om[i] = w
-            t = k * w * w
-            fz += t
-            tx += ry[i] * t
-            ty -= rx[i] * t
-            tz += rq[i] * t
-        wind = self._wind.step()
-        qx, qy, qz, qw = self._q
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(qx, qy, qz, qw)
-        px, py, pz = self._p
-        vx, vy, vz = self._v
-        # Body drag on the air-relative velocity, in body axes.
-        ux, uy, uz = vx - wind[0], vy - wind[1], vz - wind[2]
-        bx = r0 * ux + r3 * uy + r6 * uz
-        by = r1 * ux + r4 * uy + r7 * uz
-        bz = r2 * ux + r5 * uy + r8 * uz
-        cl, cq = af.drag_linear, af.drag_quadratic
-        fbx = -(cl[0] + cq[0] * abs(bx)) * bx
-        fby = -(cl[1] + cq[1] * abs(by)) * by
-        fbz = -(cl[2] + cq[2] * abs(bz)) * bz + fz
-        wx, wy, wz = self._w
-        ca = af.drag_angular
-        tbx = tx - ca[0] * (r0 * wx + r3 * wy + r6 * wz)
-        tby = ty - ca[1] * (r1 * wx + r4 * wy + r7 * wz)
-        tbz = tz - ca[2] * (r2 * wx + r5 * wy + r8 * wz)
-        fx = r0 * fbx + r1 * fby + r2 * fbz
-        fy = r3 * fbx + r4 * fby + r5 * fbz
-        fzw = r6 * fbx + r7 * fby + r8 * fbz
-        mx = r0 * tbx + r1 * tby + r2 * tbz
-        my = r3 * tbx + r4 * tby + r5 * tbz
-        mz = r6 * tbx + r7 * tby + r8 * tbz
-        if self._rigid or self._elastic:
-            ppx, ppy, ppz = self._pp
-            pvx, pvy, pvz = self._pv
-            cd = self._pay_drag
-            if cd > 0.0:
-                ax_, ay_, az_ = pvx - wind[0], pvy - wind[1], pvz - wind[2]
-                s = -cd * math.sqrt(ax_ * ax_ + ay_ * ay_ + az_ * az_)
-                gx, gy, gz = s * ax_, s * ay_, s * az_
-            else:
-                gx = gy = gz = 0.0
-            if self._elastic:
-                a = pl.attach_point
-                # Attach point offset (world axes) and velocity.
-                ox = r0 * a[0] + r1 * a[1] + r2 * a[2]
-                oy = r3 * a[0] + r4 * a[1] + r5 * a[2]
-                oz = r6 * a[0] + r7 * a[1] + r8 * a[2]
-                dx, dy, dz = ppx - px - ox, ppy - py - oy, ppz - pz - oz
-                length = math.sqrt(dx * dx + dy * dy + dz * dz)
-                tension = 0.0
-                if length > pl.cable_length:
-                    avx = vx + wy * oz - wz * oy
-                    avy = vy + wz * ox - wx * oz
-                    avz = vz + wx * oy - wy * ox
-                    rate = (dx * (pvx - avx) + dy * (pvy - avy) + dz * (pvz - avz)) / length
-                    tension = pl.stiffness * (length - pl.cable_length) + pl.damping * rate
-                    if tension < 0.0:  # a cable cannot push
-                        tension = 0.0
-                self._tension = tension
-                if tension > 0.0:
-                    s = tension / length
-                    cx, cy, cz = s * dx, s * dy, s * dz  # pull on the vehicle, toward payload
-                    fx += cx
-                    fy += cy
-                    fzw += cz
-                    mx += oy * cz - oz * cy
-                    my += oz * cx - ox * cz
-                    mz += ox * cy - oy * cx
-                    gx -= cx
-                    gy -= cy
-                    gz -= cz
-                if gx or gy or gz:
-                    p.applyExternalForce(self._pay, -1, (gx, gy, gz), self._pp, _WORLD, cid)
-            elif gx or gy or gz:
-                p.applyExternalForce(veh, 0, (gx, gy, gz), self._pp, _WORLD, cid)
-            self._pay_force = (gx, gy, gz)
-        p.applyExternalForce(veh, -1, (fx, fy, fzw), self._p, _WORLD, cid)
-        p.applyExternalTorque(veh, -1, (mx, my, mz), _WORLD, cid)
-        p.stepSimulation(cid)
-        self.steps += 1
-        self.time = self.steps * self.dt
-        self._v_prev, self._pv_prev = self._v, self._pv
-        self._read_state()
-        return self._check_faults()
+    def _run(self, n: int) -> None:
+        """``n`` physics steps with the rotor commands held: the hot path. Everything the
+        loop needs is bound to locals once per call; the loop body is straight-line float
+        code with one force and one torque call on the vehicle, plus the payload's."""
+        (cid, veh, pay, apply_force, apply_torque, step_sim, get_pose, get_vel, get_link,
+         contacts, dt, alpha, k, rx0, rx1, rx2, rx3, rx4, rx5, ry0, ry1, ry2, ry3, ry4, ry5,
+         rq0, rq1, rq2, rq3, rq4, rq5, cl0, cl1, cl2, cq0, cq1, cq2, ca0, ca1, ca2, rigid,
+         elastic, has_payload, cd, a0, a1, a2, cable, stiff, damp, wind_step, gusty, lo0, lo1,
+         lo2, hi0, hi1, hi2, cos_tilt_max, crash_speed, near, ground_near, ground,
+         obstacles) = self._hot
+        sqrt, floor = math.sqrt, math.floor
+        c0, c1, c2, c3, c4, c5 = self._omega_cmd
+        w0, w1, w2, w3, w4, w5 = self._omega
+        wind = self._wind.current
+        pos, q, v, w = self._p, self._q, self._v, self._w
+        pp, pv = self._pp, self._pv
+        v_prev, pv_prev = self._v_prev, self._pv_prev
+        tension, pay_force = self._tension, self._pay_force
+        steps, due = self.steps, self._due
+        fault: tuple[str, str] | None = None
+        for _ in range(n):
+            # Motors: exact first-order lag toward the held command; thrust k w^2.
+            w0 += alpha * (c0 - w0)
+            w1 += alpha * (c1 - w1)
+            w2 += alpha * (c2 - w2)
+            w3 += alpha * (c3 - w3)
+            w4 += alpha * (c4 - w4)
+            w5 += alpha * (c5 - w5)
+            t0, t1, t2 = k * w0 * w0, k * w1 * w1, k * w2 * w2
+            t3, t4, t5 = k * w3 * w3, k * w4 * w4, k * w5 * w5
+            fz = t0 + t1 + t2 + t3 + t4 + t5
+            tx = ry0 * t0 + ry1 * t1 + ry2 * t2 + ry3 * t3 + ry4 * t4 + ry5 * t5
+            ty = -(rx0 * t0 + rx1 * t1 + rx2 * t2 + rx3 * t3 + rx4 * t4 + rx5 * t5)
+            tz = rq0 * t0 + rq1 * t1 + rq2 * t2 + rq3 * t3 + rq4 * t4 + rq5 * t5
+            if gusty:
+                wind = wind_step()
+            qx, qy, qz, qw = q
+            xx, yy, zz = qx * qx, qy * qy, qz * qz
+            xy, xz, yz = qx * qy, qx * qz, qy * qz
+            qwx, qwy, qwz = qw * qx, qw * qy, qw * qz
+            r0, r1, r2 = 1.0 - 2.0 * (yy + zz), 2.0 * (xy - qwz), 2.0 * (xz + qwy)
+            r3, r4, r5 = 2.0 * (xy + qwz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - qwx)
+            r6, r7, r8 = 2.0 * (xz - qwy), 2.0 * (yz + qwx), 1.0 - 2.0 * (xx + yy)
+            px, py, pz = pos
+            vx, vy, vz = v
+            # Drag on the air-relative velocity, in body axes (linear + quadratic).
+            ux, uy, uz = vx - wind[0], vy - wind[1], vz - wind[2]
+            bx = r0 * ux + r3 * uy + r6 * uz
+            by = r1 * ux + r4 * uy + r7 * uz
+            bz = r2 * ux + r5 * uy + r8 * uz
+            fbx = -(cl0 + cq0 * abs(bx)) * bx
+            fby = -(cl1 + cq1 * abs(by)) * by
+            fbz = fz - (cl2 + cq2 * abs(bz)) * bz
+            wx, wy, wz = w
+            tbx = tx - ca0 * (r0 * wx + r3 * wy + r6 * wz)
+            tby = ty - ca1 * (r1 * wx + r4 * wy + r7 * wz)
+            tbz = tz - ca2 * (r2 * wx + r5 * wy + r8 * wz)
+            fx = r0 * fbx + r1 * fby + r2 * fbz
+            fy = r3 * fbx + r4 * fby + r5 * fbz
+            fzw = r6 * fbx + r7 * fby + r8 * fbz
+            mx = r0 * tbx + r1 * tby + r2 * tbz
+            my = r3 * tbx + r4 * tby + r5 * tbz
+            mz = r6 * tbx + r7 * tby + r8 * tbz
+            if has_payload:
+                pvx, pvy, pvz = pv
+                if cd > 0.0:
+                    ex, ey, ez = pvx - wind[0], pvy - wind[1], pvz - wind[2]
+                    s = -cd * sqrt(ex * ex + ey * ey + ez * ez)
+                    gx, gy, gz = s * ex, s * ey, s * ez
+                else:
+                    gx = gy = gz = 0.0
+                if elastic:
+                    # Tension-only spring-damper between attach point and payload.
+                    ox = r0 * a0 + r1 * a1 + r2 * a2
+                    oy = r3 * a0 + r4 * a1 + r5 * a2
+                    oz = r6 * a0 + r7 * a1 + r8 * a2
+                    dx, dy, dz = pp[0] - px - ox, pp[1] - py - oy, pp[2] - pz - oz
+                    length = sqrt(dx * dx + dy * dy + dz * dz)
+                    tension = 0.0
+                    if length > cable:
+                        avx = vx + wy * oz - wz * oy
+                        avy = vy + wz * ox - wx * oz
+                        avz = vz + wx * oy - wy * ox
+                        rate = (dx * (pvx - avx) + dy * (pvy - avy) + dz * (pvz - avz)) / length
+                        tension = stiff * (length - cable) + damp * rate
+                        if tension < 0.0:  # a cable cannot push
+                            tension = 0.0
+                    if tension > 0.0:
+                        s = tension / length
+                        hx, hy, hz = s * dx, s * dy, s * dz  # pull on the vehicle
+                        fx += hx
+                        fy += hy
+                        fzw += hz
+                        mx += oy * hz - oz * hy
+                        my += oz * hx - ox * hz
+                        mz += ox * hy - oy * hx
+                        gx -= hx
+                        gy -= hy
+                        gz -= hz
+                    apply_force(pay, -1, (gx, gy, gz), pp, _WORLD, cid)
+                elif cd > 0.0:
+                    apply_force(veh, 0, (gx, gy, gz), pp, _WORLD, cid)
+                pay_force = (gx, gy, gz)
+            apply_force(veh, -1, (fx, fy, fzw), pos, _WORLD, cid)
+            apply_torque(veh, -1, (mx, my, mz), _WORLD, cid)
+            step_sim(cid)
+            steps += 1
+            v_prev, pv_prev = v, pv
+            pos, q = get_pose(veh, cid)
+            v, w = get_vel(veh, cid)
+            if rigid:
+                ls = get_link(veh, 0, 1, 0, cid)
+                pp, pv = ls[0], ls[6]
+            elif elastic:
+                pp = get_pose(pay, cid)[0]
+                pv = get_vel(pay, cid)[0]
+            # Faults, cheapest tests first.
+            px, py, pz = pos
+            qx, qy = q[0], q[1]
+            s = px + py + pz + v[0] + v[1] + v[2] + w[0] + w[1] + w[2] + pp[2] + pv[2]
+            if s - s != 0.0:  # NaN or infinity anywhere makes this NaN
+                fault = ("non-finite", "non-finite state")
+                break
+            if not (lo0 <= px <= hi0 and lo1 <= py <= hi1 and lo2 <= pz <= hi2):
+                fault = ("out-of-bounds",
+                         f"left world bounds at ({px:.1f}, {py:.1f}, {pz:.1f})")
+                break
+            cos_tilt = 1.0 - 2.0 * (qx * qx + qy * qy)
+            if cos_tilt < cos_tilt_max:
+                tilt = math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt))))
+                limit = math.degrees(math.acos(cos_tilt_max))
+                fault = ("flipped", f"flipped: tilt {tilt:.0f}° > {limit:.0f}°")
+                break
+            top = near.get((floor(px), floor(py))) if near else None
+            if pz < ground_near or (top is not None and pz < top):
+                for c in contacts(veh, -1, -1, -1, cid):
+                    if c[3] != -1:  # the rigid payload link touching something is fine
+                        continue
+                    if c[2] == ground:
+                        if -v_prev[2] > crash_speed:
+                            fault = ("crash", f"crash: hit ground at {-v_prev[2]:.1f} m/s")
+                            break
+                    elif c[2] == obstacles:
+                        speed = sqrt(v_prev[0] ** 2 + v_prev[1] ** 2 + v_prev[2] ** 2)
+                        fault = ("crash", f"crash: hit obstacle at ({px:.1f}, {py:.1f}, "
+                                          f"{pz:.1f}), {speed:.1f} m/s")
+                        break
+                if fault is not None:
+                    break
+            if steps * dt >= due:
+                self._store(pos, q, v, w, pp, pv, v_prev, pv_prev, steps)
+                self._sample_due()
+                due = self._due
+        self._omega[:] = [w0, w1, w2, w3, w4, w5]
+        self._tension, self._pay_force = tension, pay_force
+        self._store(pos, q, v, w, pp, pv, v_prev, pv_prev, steps)
+        if fault is not None:
+            self._set_fault(*fault)
 
-    def _check_faults(self) -> bool:
-        px, py, pz = self._p
-        vx, vy, vz = self._v
-        wx, wy, wz = self._w
-        qx, qy = self._q[0], self._q[1]
-        s = px + py + pz + vx + vy + vz + wx + wy + wz + self._pp[2] + self._pv[2]
-        if s - s != 0.0:  # NaN or infinity anywhere makes this NaN
-            return self._set_fault("non-finite", "non-finite state") is not None
-        lo, hi = self.scene.world.bounds_min, self.scene.world.bounds_max
-        if not (lo[0] <= px <= hi[0] and lo[1] <= py <= hi[1] and lo[2] <= pz <= hi[2]):
-            return self._set_fault("out-of-bounds", f"left world bounds at ({px:.1f}, "
-                                   f"{py:.1f}, {pz:.1f})") is not None
-        cos_tilt = 1.0 - 2.0 * (qx * qx + qy * qy)
-        lim = self.scene.limits
-        if cos_tilt < math.cos(lim.max_tilt):
-            tilt = math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt))))
-            return self._set_fault("flipped", f"flipped: tilt {tilt:.0f}° > "
-                                   f"{math.degrees(lim.max_tilt):.0f}°") is not None
-        af = self.scene.airframe
-        top = self._near.get((math.floor(px / _CELL), math.floor(py / _CELL)))
-        if pz < af.radius + 0.3 or (top is not None and pz < top):
-            for c in p.getContactPoints(bodyA=self._veh, linkIndexA=-1,
-                                        physicsClientId=self._client):
-                pv = self._v_prev
-                if c[2] == self._ground:
-                    descent = -pv[2]
-                    if descent > lim.crash_speed:
-                        return self._set_fault("crash", f"crash: hit ground at "
-                                               f"{descent:.1f} m/s") is not None
-                elif c[2] == self._obstacles:
-                    speed = math.sqrt(pv[0] ** 2 + pv[1] ** 2 + pv[2] ** 2)
-                    return self._set_fault("crash", f"crash: hit obstacle at "
-                                           f"({px:.1f}, {py:.1f}, {pz:.1f}), "
-                                           f"{speed:.1f} m/s") is not None
-        if self.time >= self._due:
-            self._sample_due()
-        return False
+    def _store(self, pos: Vec3, q: tuple[float, float, float, float], v: Vec3, w: Vec3,
+               pp: Vec3, pv: Vec3, v_prev: Vec3, pv_prev: Vec3, steps: int) -> None:
+        self._p, self._q, self._v, self._w, self._pp, self._pv = pos, q, v, w, pp, pv
+        self._v_prev, self._pv_prev = v_prev, pv_prev
+        self.steps = steps
+        self.time = steps * self.dt
 
     def _set_fault(self, kind: str, reason: str) -> Fault:
         self.fault = Fault(kind, reason, self.time)
