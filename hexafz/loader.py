@@ -407,6 +407,14 @@ class _Loader:
             self.emit("E102", f"{where}: a {settings.kind} controller's outputs take {wanted}",
                       td.span, "set 'type: sugeno' in the rule file" if sugeno else None)
             return None
+        if kind == "linear" and role == "output":
+            n_in = sum(1 for v in self.vars.values() if v.role == "input")
+            if len(params) != n_in + 1:
+                self.emit("E410", f"{where}: a linear consequent of {n_in} input"
+                          f"{'s' * (n_in != 1)} takes {n_in + 1} coefficients, got "
+                          f"{len(params)}", td.span,
+                          "write c1 .. cn, one per input in the order they are defined, then c0")
+                return None
         if not self.check_order(kind, td):
             return None
         shape = m.Shape(kind, params)

@@ -125,8 +125,7 @@ def _syntax_diagnostic(path: str, line_index: int, text: str, exc: UnexpectedInp
         end = token.end_column or col + len(str(token))
         return Diagnostic(
             "E100",
-            f"unexpected {_TERMINAL_WORDS.get(token.type, token.type.lower())} "
-            f"{str(token)!r}; expected {expected}",
+            f"unexpected {_found_word(token.type)} {str(token)!r}; expected {expected}",
             Span(path, line, col, line, end),
             hint=_hint_for(exc.expected),
         )
@@ -138,6 +137,15 @@ def _syntax_diagnostic(path: str, line_index: int, text: str, exc: UnexpectedInp
             Span(path, line, col, line, col + 1),
         )
     return Diagnostic("E100", "syntax error", Span(path, line, 1, line, len(text) + 1))
+
+
+def _found_word(terminal: str) -> str:
+    """'name' for NAME, as in "unexpected name 'x'" (the table's words carry an article)."""
+    word = _TERMINAL_WORDS.get(terminal, terminal.lower())
+    for article in ("a ", "an "):
+        if word.startswith(article):
+            return word[len(article):]
+    return word
 
 
 def _hint_for(expected: set[str] | frozenset[str]) -> str | None:
