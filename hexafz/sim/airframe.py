@@ -70,18 +70,17 @@ class Airframe:
 def airframe_from_section(sec: Section) -> Airframe:
     """Build an Airframe from a YAML mapping (unknown keys are errors)."""
     d = Airframe()
-    pos = {"minimum": 0.0, "exclusive_minimum": True}
-    arm = sec.number("arm_length", d.arm_length, **pos)
+    arm = sec.positive("arm_length", d.arm_length)
     af = Airframe(
         name=sec.string("name", d.name),
-        mass=sec.number("mass", d.mass, **pos),
+        mass=sec.positive("mass", d.mass),
         arm_length=arm,
-        inertia=_vec3(sec.vector("inertia", 3, d.inertia, **pos)),
-        thrust_constant=sec.number("thrust_constant", d.thrust_constant, **pos),
+        inertia=_vec3(sec.vector("inertia", 3, d.inertia, minimum=0.0, exclusive_minimum=True)),
+        thrust_constant=sec.positive("thrust_constant", d.thrust_constant),
         torque_ratio=sec.number("torque_ratio", d.torque_ratio, minimum=0.0, maximum=1.0),
         omega_min=sec.number("omega_min", d.omega_min, minimum=0.0),
-        omega_max=sec.number("omega_max", d.omega_max, **pos),
-        motor_time_constant=sec.number("motor_time_constant", d.motor_time_constant, **pos),
+        omega_max=sec.positive("omega_max", d.omega_max),
+        motor_time_constant=sec.positive("motor_time_constant", d.motor_time_constant),
         drag_linear=_vec3(sec.vector("drag_linear", 3, d.drag_linear, minimum=0.0,
                                      allow_scalar=True)),
         drag_quadratic=_vec3(sec.vector("drag_quadratic", 3, d.drag_quadratic, minimum=0.0,
@@ -89,7 +88,7 @@ def airframe_from_section(sec: Section) -> Airframe:
         drag_angular=_vec3(sec.vector("drag_angular", 3, d.drag_angular, minimum=0.0,
                                       allow_scalar=True)),
         radius=sec.number("radius", arm + 0.125, minimum=arm),
-        height=sec.number("height", d.height, **pos),
+        height=sec.positive("height", d.height),
     )
     if af.omega_min >= af.omega_max:
         raise sec.error("omega_min", f"must be < omega_max ({af.omega_max:g}), "

@@ -222,16 +222,15 @@ def _vehicle(sec: Section, base_dir: Path | None) -> Airframe:
 
 def _payload(sec: Section) -> Payload:
     d = Payload()
-    pos = {"minimum": 0.0, "exclusive_minimum": True}
     model = sec.choice("model", PAYLOAD_MODELS, "none" if not sec.data else "rigid")
     payload = Payload(
         model=model,
-        mass=sec.number("mass", d.mass, **pos),
-        cable_length=sec.number("cable_length", d.cable_length, **pos),
+        mass=sec.positive("mass", d.mass),
+        cable_length=sec.positive("cable_length", d.cable_length),
         attach_point=_v3(sec.vector("attach_point", 3, d.attach_point)),
-        radius=sec.number("radius", d.radius, **pos),
+        radius=sec.positive("radius", d.radius),
         drag_coefficient=sec.number("drag_coefficient", d.drag_coefficient, minimum=0.0),
-        stiffness=sec.number("stiffness", d.stiffness, **pos),
+        stiffness=sec.positive("stiffness", d.stiffness),
         damping=sec.number("damping", d.damping, minimum=0.0),
     )
     if payload.active and payload.cable_length <= payload.radius:
@@ -242,16 +241,15 @@ def _payload(sec: Section) -> Payload:
 
 def _obstacle(sec: Section) -> Obstacle:
     kind = sec.choice("type", OBSTACLE_TYPES)
-    pos = {"minimum": 0.0, "exclusive_minimum": True}
     xy = sec.vector("position", 2)
     if kind == "tree":
         ob = Obstacle(kind, (xy[0], xy[1]),
-                      height=sec.number("height", 6.0, **pos),
-                      trunk_radius=sec.number("trunk_radius", 0.15, **pos),
+                      height=sec.positive("height", 6.0),
+                      trunk_radius=sec.positive("trunk_radius", 0.15),
                       canopy_radius=sec.number("canopy_radius", 1.5, minimum=0.0))
     else:
         ob = Obstacle(kind, (xy[0], xy[1]),
-                      size=_v3(sec.vector("size", 3, (2.0, 2.0, 2.0), **pos)),
+                      size=_v3(sec.vector("size", 3, (2.0, 2.0, 2.0), minimum=0.0, exclusive_minimum=True)),
                       yaw=sec.number("yaw", 0.0))
     sec.done()
     return ob

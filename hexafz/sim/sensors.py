@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+
 from hexafz.sim.scene import SensorSpec
 
 __all__ = ["Sensor", "SensorReadings"]

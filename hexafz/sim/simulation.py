@@ -42,6 +42,7 @@ from typing import Any, Final
 import numpy as np
 import numpy.typing as npt
 import pybullet as p
+
 from hexafz.sim.scene import Obstacle, Scene
 from hexafz.sim.sensors import Sensor, SensorReadings
 from hexafz.sim.wind import WindField
@@ -369,6 +370,36 @@ class Simulation:
     def hover_command(self) -> float:
         """Rotor command (all six) that balances vehicle plus payload weight."""
         return self.scene.hover_command()
+
+    def set_payload_swing(self, angle: float, azimuth: float = 0.0) -> None:
+        """Place the payload at rest, its cable ``angle`` rad from the world vertical,
+        displaced toward world azimuth ``azimuth`` (rad from +x, counter-clockwise)."""
+        pl, cid = self.scene.payload, self._client
+        if not pl.active:
+            raise ValueError("the scene has no payload")
+        st, ct = math.sin(angle), math.cos(angle)
+        direction = (st * math.cos(azimuth), st * math.sin(azimuth), -ct)
+        if self._rigid:
+            # Joint rotation taking the body's -z (the rest direction) to ``direction``,
+            # expressed relative to the vehicle body.
+            axis = (math.sin(azimuth), -math.cos(azimuth), 0.0)
+            swing_w = p.getQuaternionFromAxisAngle(axis, angle, physicsClientId=cid)
+            _, inv_q = p.invertTransform([0, 0, 0], self._q, physicsClientId=cid)
+            _, q_joint = p.multiplyTransforms([0, 0, 0], inv_q, [0, 0, 0], swing_w,
+                                              physicsClientId=cid)
+            p.resetJointStateMultiDof(self._veh, 0, targetValue=list(q_joint),
+                                      targetVelocity=[0.0, 0.0, 0.0], physicsClientId=cid)
+        else:
+            r = _rotation(*self._q)
+            a = pl.attach_point
+            length = pl.cable_length + pl.mass * self.scene.gravity * ct / pl.stiffness
+            target = [self._p[i] + r[3 * i] * a[0] + r[3 * i + 1] * a[1] + r[3 * i + 2] * a[2]
+                      + length * direction[i] for i in range(3)]
+            p.resetBasePositionAndOrientation(self._pay, target, [0, 0, 0, 1],
+                                              physicsClientId=cid)
+            p.resetBaseVelocity(self._pay, [0, 0, 0], [0, 0, 0], physicsClientId=cid)
+        self._read_state()
+        self._pv_prev = self._pv
 
     def step(self, commands: Sequence[float], n_steps: int = 1) -> Fault | None:
         """Hold ``commands`` (six fractions of max thrust, clipped to [0, 1]) for ``n_steps``

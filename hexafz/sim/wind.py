@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from hexafz.sim.scene import Wind
 
 __all__ = ["WindField"]
