@@ -356,7 +356,7 @@ class Simulation:
         self._pp: Vec3 = (0.0, 0.0, 0.0)
         self._pv: Vec3 = (0.0, 0.0, 0.0)
         if self._rigid:
-            ls = p.getLinkState(self._veh, 0, 1, physicsClientId=cid)
+            ls = p.getLinkState(self._veh, 0, 1, 1, physicsClientId=cid)
             self._pp, self._pv = ls[0], ls[6]
         elif self._elastic:
             self._pp = p.getBasePositionAndOrientation(self._pay, cid)[0]
@@ -534,7 +534,7 @@ class Simulation:
             pos, q = get_pose(veh, cid)
             v, w = get_vel(veh, cid)
             if rigid:
-                ls = get_link(veh, 0, 1, 0, cid)
+                ls = get_link(veh, 0, 1, 1, cid)  # fresh kinematics: cached ones lag a step
                 pp, pv = ls[0], ls[6]
             elif elastic:
                 pp = get_pose(pay, cid)[0]
