@@ -137,6 +137,8 @@ class _Loader:
                 self.collect_linguistic(chunk, section[:-1], tree.path)
             elif section == "rules":
                 self.collect_rules(chunk, in_single=True)
+            elif section == "invalid":
+                return  # the unknown section's header is the one error for its lines
             else:
                 for st in chunk:
                     if isinstance(st, ast.Decl) and st.key.text in SETTING_KEYS:
@@ -362,7 +364,9 @@ class _Loader:
         if declared:
             for t in terms:
                 core = _core(t.shape)
-                if core is not None and (core[0] < universe[0] or core[1] > universe[1]):
+                # an open shoulder's plateau may run past the range (-1000 -1000 -1 0 with
+                # range -1 1); the set is misplaced only when it reaches 1 nowhere inside
+                if core is not None and (core[1] < universe[0] or core[0] > universe[1]):
                     self.emit("W302", f"set '{t.name}' of '{vb.name.text}' peaks outside the "
                               f"declared range [{universe[0]:g}, {universe[1]:g}]", t.span)
         return m.Variable(vb.name.text, tuple(terms), universe, declared, vb.name.span, unit,
