@@ -54,7 +54,7 @@ IntArray = npt.NDArray[np.intp]
 #: uniform nodes of the trapezoid rule used for non-piecewise-linear output sets
 QUADRATURE_NODES = 4001
 #: rows evaluated per block (keeps the temporaries in cache)
-_BLOCK = 4096
+_BLOCK = 2048
 _QUAD_BLOCK = 128
 
 
@@ -291,19 +291,20 @@ def _pl_plan(
 
 
 def _fuzzify(plan: _Plan, x: FloatArray) -> FloatArray:
-    mu = np.empty((x.shape[0], plan.n_cols + 1))
+    """(n_cols + 1, N): every input term's degree, row-major per term; the last row is all 1."""
+    mu = np.empty((plan.n_cols + 1, x.shape[0]))
     for i, shapes in enumerate(plan.shapes):
-        col = x[:, i]
+        col = np.ascontiguousarray(x[:, i])
         for t, s in enumerate(shapes):
-            mu[:, plan.offsets[i] + t] = membership(s, col, plan.semantics)
-    mu[:, plan.n_cols] = 1.0
+            mu[plan.offsets[i] + t] = membership(s, col, plan.semantics)
+    mu[plan.n_cols] = 1.0
     return mu
 
 
 def _expr(plan: _Plan, e: Expr, mu: FloatArray) -> FloatArray:
     st = plan.controller.settings
     if isinstance(e, Is):
-        m = mu[:, plan.offsets[e.variable] + e.term]
+        m = mu[plan.offsets[e.variable] + e.term]
         return 1.0 - m if e.negated else m
     vals = [_expr(plan, it, mu) for it in e.items]
     out = vals[0].copy()
@@ -316,45 +317,51 @@ def _expr(plan: _Plan, e: Expr, mu: FloatArray) -> FloatArray:
 
 
 def _strengths(plan: _Plan, mu: FloatArray) -> FloatArray:
+    """(R, N) firing strength of every rule (before the weight)."""
     rules = plan.controller.rules
-    n = mu.shape[0]
+    n = mu.shape[1]
     if not rules:
-        return np.zeros((n, 0))
-    if plan.flat_rules is not None:
-        g = mu[:, plan.flat_rules]
-        if plan.semantics is Semantics.LEGACY or plan.controller.settings.and_op == "min":
-            return np.asarray(g.min(axis=2))
-        return np.asarray(g.prod(axis=2))
-    out = np.empty((n, len(rules)))
+        return np.zeros((0, n))
+    flat = plan.flat_rules
+    if flat is not None:
+        s = mu[flat[:, 0]]
+        use_min = plan.semantics is Semantics.LEGACY or plan.controller.settings.and_op == "min"
+        for j in range(1, flat.shape[1]):
+            if use_min:
+                np.minimum(s, mu[flat[:, j]], out=s)
+            else:
+                s *= mu[flat[:, j]]
+        return s
+    out = np.empty((len(rules), n))
     for r, rule in enumerate(rules):
         if plan.semantics is Semantics.LEGACY:
-            s = np.ones(n)
+            s1 = np.ones(n)
             for leaf in _leaves(rule.premise):
-                s = np.minimum(s, mu[:, plan.offsets[leaf.variable] + leaf.term])
+                s1 = np.minimum(s1, mu[plan.offsets[leaf.variable] + leaf.term])
                 if leaf.negated:
-                    s = 1.0 - s
-            out[:, r] = s
+                    s1 = 1.0 - s1
+            out[r] = s1
         else:
-            out[:, r] = _expr(plan, rule.premise, mu)
+            out[r] = _expr(plan, rule.premise, mu)
     return out
 
 
 def _activations(plan: _Plan, op: _OutputPlan, strength: FloatArray) -> FloatArray:
-    """(N, n_items + 1) activation of each item; the last column is always 0."""
-    n = strength.shape[0]
-    h = np.zeros((n, len(op.items) + 1))
+    """(n_items + 1, N) activation of each item; the last row is always 0."""
+    n = strength.shape[1]
+    h = np.zeros((len(op.items) + 1, n))
     settings = plan.controller.settings
     use_sum = plan.semantics is Semantics.STANDARD and settings.aggregation == "sum"
     for j, it in enumerate(op.items):
-        col = h[:, j]
+        row = h[j]
         for ri, w in it.rules:
-            s = strength[:, ri] if w == 1.0 else strength[:, ri] * w
+            s = strength[ri] if w == 1.0 else strength[ri] * w
             if use_sum:
-                col += s
+                row += s
             else:
-                np.maximum(col, s, out=col)
+                np.maximum(row, s, out=row)
             if it.negated and plan.semantics is Semantics.LEGACY:
-                col[:] = 1.0 - col  # the unreachable legacy consequent "not" (NOTES 4.3)
+                row[:] = 1.0 - row  # the unreachable legacy consequent "not" (NOTES 4.3)
     return h
 
 
@@ -410,83 +417,139 @@ def _segments_defuzz(z: FloatArray, f: FloatArray, how: str) -> tuple[FloatArray
         return np.where(top > 0, val, np.nan), top
 
 
-def _defuzz_pl(pl: _PLPlan, h: FloatArray, implication: str, agg: str, how: str) -> FloatArray:
-    n = h.shape[0]
-    hh = h[:, pl.slot_item]  # (N, K, A)
-    left = pl.left[None, :, None]
-    right = pl.right[None, :, None]
-    v0 = pl.v0[None, :, :]
-    s = pl.slope[None, :, :]
-    cands = [np.broadcast_to(left, (n, left.shape[1], 1)),
-             np.broadcast_to(right, (n, left.shape[1], 1)),
-             np.broadcast_to(pl.fixed[None], (n, *pl.fixed.shape))]
+def _sort_network(v: list[FloatArray]) -> list[FloatArray]:
+    """Sort a short list of equally-shaped arrays element-wise (odd-even transposition)."""
+    m = len(v)
+    if m > 8:
+        s = np.sort(np.stack(v), axis=0)
+        return list(s)
+    v = list(v)
+    for rnd in range(m):
+        for i in range(rnd % 2, m - 1, 2):
+            lo = np.minimum(v[i], v[i + 1])
+            np.maximum(v[i], v[i + 1], out=v[i + 1])
+            v[i] = lo
+    return v
+
+
+def _pl_vertices(
+    pl: _PLPlan, h: FloatArray, implication: str, agg: str
+) -> tuple[list[FloatArray], list[FloatArray]]:
+    """Sorted vertices of the aggregate inside each piece: lists of (K, N) arrays z and f.
+
+    Between two consecutive vertices of a piece the aggregate is linear, so these vertices
+    describe it exactly (the first and last vertex of a piece are its ends).
+    """
+    ht = h
+    n = h.shape[1]
     k_n, n_a = pl.v0.shape
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if implication == "min":
-            if agg == "max":
-                # line a meets the clip level of b: (N, K, A, A)
-                c = left[..., None] + (hh[:, :, None, :] - v0[..., None]) / s[..., None]
-                cands.append(c.reshape(n, k_n, n_a * n_a))
-            else:
-                cands.append(left + (hh - v0) / s)
-        elif agg == "max" and n_a > 1:
-            ia, ib = np.triu_indices(n_a, 1)
-            num = hh[:, :, ib] * v0[:, :, ib] - hh[:, :, ia] * v0[:, :, ia]
-            den = hh[:, :, ia] * s[:, :, ia] - hh[:, :, ib] * s[:, :, ib]
-            cands.append(left + num / den)
-    z = np.concatenate(cands, axis=2)
-    z = np.where(np.isfinite(z), z, left)
-    z = np.clip(z, left, right)
-    z.sort(axis=2)
-    lines = v0[:, :, None, :] + s[:, :, None, :] * (z - left)[..., None]  # (N, K, C, A)
-    hb = hh[:, :, None, :]
-    parts = np.minimum(lines, hb) if implication == "min" else lines * hb
-    f = parts.max(axis=3) if agg == "max" else parts.sum(axis=3)
-    zf = z.reshape(n, -1)
-    ff = f.reshape(n, -1)
-    if pl.singletons and how == "centroid":
-        z0, z1 = zf[:, :-1], zf[:, 1:]
-        f0, f1 = ff[:, :-1], ff[:, 1:]
-        w = z1 - z0
-        area = (0.5 * w * (f0 + f1)).sum(axis=1)
-        mom = (w / 6.0 * (f0 * (2.0 * z0 + z1) + f1 * (z0 + 2.0 * z1))).sum(axis=1)
-        for j, pos in pl.singletons:
-            area = area + h[:, j]
-            mom = mom + h[:, j] * pos
+    left = pl.left[:, None]
+    right = pl.right[:, None]
+    hh = [ht[pl.slot_item[:, a]] for a in range(n_a)]  # each (K, N)
+    v0 = [pl.v0[:, a : a + 1] for a in range(n_a)]
+    sl = [pl.slope[:, a : a + 1] for a in range(n_a)]
+    with np.errstate(divide="ignore"):
+        inv = [np.where(s != 0.0, 1.0 / np.where(s != 0.0, s, 1.0), 0.0) for s in sl]
+    cands: list[FloatArray] = []
+    if implication == "min":
+        pairs = [(a, b) for a in range(n_a) for b in range(n_a)] if agg == "max" else [
+            (a, a) for a in range(n_a)]
+        for a, b in pairs:
+            # line a reaches the clip level of b (kink of a, or where a crosses b's plateau)
+            if sl[a].any():
+                cands.append((hh[b] - v0[a]) * inv[a] + left)
+        if agg == "max":
+            for j in range(pl.fixed.shape[1]):
+                cands.append(np.broadcast_to(pl.fixed[:, j : j + 1], (k_n, n)).copy())
+    elif agg == "max":
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.asarray(mom / area)
-    val, _ = _segments_defuzz(zf, ff, how)
-    return val
+            for a in range(n_a):
+                for b in range(a + 1, n_a):
+                    num = hh[b] * v0[b] - hh[a] * v0[a]
+                    den = hh[a] * sl[a] - hh[b] * sl[b]
+                    z = num / den + left
+                    cands.append(np.where(np.isfinite(z), z, left))
+    for c in cands:
+        np.maximum(c, left, out=c)
+        np.minimum(c, right, out=c)
+    zs = [np.broadcast_to(left, (k_n, n)), *_sort_network(cands), np.broadcast_to(right, (k_n, n))]
+    fs: list[FloatArray] = []
+    for z in zs:
+        dz = z - left
+        f: FloatArray | None = None
+        for a in range(n_a):
+            line = sl[a] * dz
+            line += v0[a]
+            part = np.minimum(line, hh[a], out=line) if implication == "min" else line * hh[a]
+            if f is None:
+                f = part
+            elif agg == "max":
+                np.maximum(f, part, out=f)
+            else:
+                f += part
+        assert f is not None
+        fs.append(f)
+    return zs, fs
+
+
+def _defuzz_pl(pl: _PLPlan, h: FloatArray, implication: str, agg: str, how: str) -> FloatArray:
+    zs, fs = _pl_vertices(pl, h, implication, agg)
+    if how == "centroid":
+        # vertex form of the exact integrals of a piecewise-linear f over each piece:
+        #   2 * area = sum f_i (z_{i+1} - z_{i-1}),
+        #   6 * moment = sum f_i (z_{i+1} - z_{i-1}) (z_{i-1} + z_i + z_{i+1})
+        m = len(zs)
+        area = np.zeros_like(fs[0])
+        mom = np.zeros_like(fs[0])
+        for i in range(m):
+            zp = zs[i - 1] if i > 0 else zs[0]
+            zn = zs[i + 1] if i < m - 1 else zs[m - 1]
+            fd = fs[i] * (zn - zp)
+            area += fd
+            fd *= zp + zs[i] + zn
+            mom += fd
+        a_tot = area.sum(axis=0) / 2.0
+        m_tot = mom.sum(axis=0) / 6.0
+        for j, pos in pl.singletons:
+            a_tot = a_tot + h[j]
+            m_tot = m_tot + h[j] * pos
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.asarray(m_tot / a_tot)
+    n = h.shape[1]
+    zf = np.stack(zs, axis=2).transpose(1, 0, 2).reshape(n, -1)
+    ff = np.stack(fs, axis=2).transpose(1, 0, 2).reshape(n, -1)
+    return _segments_defuzz(zf, ff, how)[0]
 
 
 def _defuzz(plan: _Plan, op: _OutputPlan, h: FloatArray, x: FloatArray) -> FloatArray:
     settings = plan.controller.settings
-    hi = h[:, :-1]
+    hi = h[:-1]
     with np.errstate(divide="ignore", invalid="ignore"):
         if op.kind == "legacy":
             assert op.leg_width is not None and op.leg_slopes is not None
             assert op.leg_mid is not None
             n_terms = op.leg_width.size
-            ht = np.zeros((h.shape[0], n_terms))
+            ht = np.zeros((n_terms, h.shape[1]))
             for j, it in enumerate(op.items):
-                np.maximum(ht[:, it.term], hi[:, j], out=ht[:, it.term])
-            area = ht * op.leg_width - ht * ht * op.leg_slopes / 2.0
-            tot = area.sum(axis=1)
-            return np.asarray(np.where(tot != 0.0, (area * op.leg_mid).sum(axis=1) / tot, np.nan))
+                np.maximum(ht[it.term], hi[j], out=ht[it.term])
+            area = ht * op.leg_width[:, None] - ht * ht * (op.leg_slopes[:, None] / 2.0)
+            tot = area.sum(axis=0)
+            num = (area * op.leg_mid[:, None]).sum(axis=0)
+            return np.asarray(np.where(tot != 0.0, num / tot, np.nan))
         if op.kind in ("sugeno", "wavg"):
             assert op.z_const is not None and op.z_lin is not None
-            zlin = x @ op.z_lin[:, :-1].T + op.z_lin[:, -1]
-            z = np.where(np.isnan(op.z_const), zlin, op.z_const)
-            tot = hi.sum(axis=1)
-            return np.asarray((hi * z).sum(axis=1) / tot)
+            zlin = (x @ op.z_lin[:, :-1].T + op.z_lin[:, -1]).T
+            z = np.where(np.isnan(op.z_const)[:, None], zlin, op.z_const[:, None])
+            tot = hi.sum(axis=0)
+            return np.asarray((hi * z).sum(axis=0) / tot)
         if op.kind == "pl":
             assert op.pl is not None
             return _defuzz_pl(op.pl, h, settings.implication, settings.aggregation,
                               settings.defuzzifier)
         assert op.quad_g is not None and op.quad_z is not None
-        out = np.empty(h.shape[0])
-        for b in range(0, h.shape[0], _QUAD_BLOCK):
-            hb = h[b : b + _QUAD_BLOCK, :, None]
+        out = np.empty(h.shape[1])
+        for b in range(0, h.shape[1], _QUAD_BLOCK):
+            hb = h[:, b : b + _QUAD_BLOCK].T[:, :, None]
             g = op.quad_g[None]
             parts = np.minimum(hb, g) if settings.implication == "min" else hb * g
             f = parts.max(axis=1) if settings.aggregation == "max" else parts.sum(axis=1)
@@ -512,11 +575,11 @@ def _evaluate_block(plan: _Plan, x: FloatArray, detail: bool) -> tuple[FloatArra
     for oi, op in enumerate(plan.outputs):
         h = _activations(plan, op, strength)
         v = _defuzz(plan, op, h, x)
-        f = (h[:, :-1] > 0).any(axis=1) & np.isfinite(v)
+        f = (h[:-1] > 0).any(axis=0) & np.isfinite(v)
         fired[:, oi] = f
         out[:, oi] = np.where(f, v, op.default)
         if detail:
-            acts.append(h[:, :-1])
+            acts.append(h[:-1])
     bad = np.isnan(x).any(axis=1)
     if bad.any():
         out[bad] = np.nan
@@ -660,8 +723,8 @@ def trace(
     out, det = _evaluate_block(plan, x, True)
     assert det is not None
     rules = tuple(
-        RuleFiring(i, r.name, r.span, float(det.strengths[0, i]),
-                   float(det.strengths[0, i]) * (r.weight if semantics is Semantics.STANDARD
+        RuleFiring(i, r.name, r.span, float(det.strengths[i, 0]),
+                   float(det.strengths[i, 0]) * (r.weight if semantics is Semantics.STANDARD
                                                  or r.weight != 1.0 else 1.0))
         for i, r in enumerate(controller.rules)
     )
@@ -672,7 +735,7 @@ def trace(
         use_sum = semantics is Semantics.STANDARD and controller.settings.aggregation == "sum"
         for j, it in enumerate(op.items):
             k = (it.term, it.negated)
-            v = float(det.activations[oi][0, j])
+            v = float(det.activations[oi][j, 0])
             agg[k] = agg.get(k, 0.0) + v if use_sum else max(agg.get(k, 0.0), v)
         acts = tuple(TermActivation(var.terms[t].name, neg, v) for (t, neg), v in agg.items())
         fired = bool(det.fired[0, oi])

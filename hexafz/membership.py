@@ -75,6 +75,11 @@ def membership(shape: Shape, x: FloatArray, semantics: Semantics = Semantics.STA
     x = np.asarray(x, dtype=np.float64)
     trap = as_trapezoid(shape)
     if trap is not None:
+        a, b, c, d = trap
+        if -INF < a < b <= c < d < INF:
+            # no vertical edge: strict and closed edges agree (the degree is 0 at a and d anyway)
+            y = np.minimum((x - a) / (b - a), (d - x) / (d - c))
+            return np.clip(y, 0.0, 1.0, out=y)
         if semantics is Semantics.LEGACY:
             return _trapezoid_legacy(x, *trap)
         return _trapezoid_standard(x, *trap)
