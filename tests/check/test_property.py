@@ -10,7 +10,8 @@ from hexafz.lint import lint
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-REAL_LINES = (INPUTS + OUTPUTS + RULES + SINGLE).splitlines() + [
+REAL_LINES = [
+    *(INPUTS + OUTPUTS + RULES + SINGLE).splitlines(),
     "e ZERO triangle -0.05 0 0.05", "e: range -5 5 unit m", "u: default 0.5", "type: sugeno",
     "R9 if e is N and (e is Z or e is not P) then u is N and u is Z with 0.5",
     "# hexafz: ignore[W401]", "# hexafz: ignore-file", "defuzzifier: wavg", "u C constant 1",
