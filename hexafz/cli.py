@@ -94,3 +94,26 @@ def _register_optional() -> None:
 
 
 _register_optional()
+
+
+@main.command("fly")
+@click.argument("mission", required=False, type=click.Path())
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None,
+              help="Output directory (default runs/<name>-<timestamp>/).")
+@click.option("--gui", is_flag=True, help="Open the PyBullet window and fly at real-time pace.")
+@click.option("--video", type=click.Path(dir_okay=False), default=None,
+              help="Record a chase view as an animated GIF.")
+@click.option("--camera", is_flag=True, help="Save onboard camera frames (1 per second).")
+@click.option("--seed", type=int, default=None, help="Override the mission's seed.")
+@click.option("--quiet", "-q", is_flag=True, help="No live status line.")
+@click.option("--interactive", is_flag=True,
+              help="The chapter's panel on stdin: 's x y z' target, 'y x y' heading, 'q'.")
+@click.option("--no-plots", is_flag=True, help="Skip the pictures.")
+def fly_cmd(mission: str | None, out_dir: str | None, gui: bool, video: str | None,
+            camera: bool, seed: int | None, quiet: bool, interactive: bool,
+            no_plots: bool) -> None:
+    """Fly a mission file (default: the chapter's Table 2 long flight)."""
+    from hexafz.flight.app import run_fly
+
+    sys.exit(run_fly(mission, out_dir, gui=gui, video=video, camera=camera, seed=seed,
+                     quiet=quiet, interactive=interactive, plots=not no_plots))

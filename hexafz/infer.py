@@ -744,3 +744,19 @@ def trace(
     return Trace(controller.name, semantics,
                  tuple((v.name, xs[i]) for i, v in enumerate(controller.inputs)), rules,
                  tuple(outs))
+
+
+def rule_strengths(
+    controller: Controller,
+    inputs: npt.ArrayLike,
+    semantics: Semantics = Semantics.STANDARD,
+) -> FloatArray:
+    """(N, n_rules) firing strength of every rule (weight applied) at each input row."""
+    x = np.atleast_2d(np.asarray(inputs, dtype=np.float64))
+    plan = _plan(controller, semantics)
+    weights = np.array([r.weight for r in controller.rules])
+    out = np.empty((x.shape[0], len(controller.rules)))
+    for b in range(0, x.shape[0], _BLOCK):
+        block = x[b : b + _BLOCK]
+        out[b : b + _BLOCK] = (_strengths(plan, _fuzzify(plan, block)) * weights[:, None]).T
+    return out

@@ -68,8 +68,13 @@ def find_config(start: Path | None = None) -> tuple[LintConfig, str | None]:
     return LintConfig(), None
 
 
+#: portability notes (reading a file with the original C++ loader): only when selected
+OPT_IN = frozenset({"I503", "I504"})
+
+
 def selected(code: str, select: Sequence[str], ignore: Sequence[str]) -> bool:
-    if select and not any(code.startswith(p) for p in select):
+    chosen = any(code.startswith(p) for p in select)
+    if (select or code in OPT_IN) and not chosen:
         return False
     return not any(code.startswith(p) for p in ignore)
 
