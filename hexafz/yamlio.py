@@ -274,6 +274,10 @@ class Section:
         self._check_range(key, number, minimum, maximum, exclusive_minimum)
         return number
 
+    def positive(self, key: str, default: float | _Required = REQUIRED) -> float:
+        """A finite number > 0."""
+        return self.number(key, default, minimum=0.0, exclusive_minimum=True)
+
     def optional_number(
         self,
         key: str,

@@ -37,14 +37,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, Final
+from typing import Any, Final, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 import pybullet as p
 
 from hexafz.sim.scene import Obstacle, Scene
-from hexafz.sim.sensors import Sensor, SensorReadings
+from hexafz.sim.sensors import Sensor, SensorReadings, Snapshot
 from hexafz.sim.wind import WindField
 
 __all__ = [
@@ -80,9 +80,10 @@ class Fault:
         return self.reason
 
 
-@dataclass(frozen=True)
-class VehicleState:
+class VehicleState(NamedTuple):
     """True state. Positions/velocities world ENU; angular velocity in body axes (FLU).
+
+    An immutable NamedTuple (cheap to build at every controller tick); fields by name.
 
     quaternion is (x, y, z, w) body->world. Payload fields are None without a payload.
     cable_length is the distance attach point <-> payload centre; cable_tension (N) is the
@@ -117,6 +118,21 @@ def _rotation(qx: float, qy: float, qz: float, qw: float) -> tuple[float, ...]:
             2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy))
 
 
+def _gps_truth(snap: Snapshot) -> Vec3:
+    pos: Vec3 = snap[0]
+    return pos
+
+
+def _euler_truth(snap: Snapshot) -> Vec3:
+    """ZYX Euler angles (roll, pitch, yaw) of a quaternion (x, y, z, w), as pybullet's."""
+    x, y, z, w = snap[1]
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    sp = 2.0 * (w * y - z * x)
+    pitch = math.asin(1.0 if sp > 1.0 else (-1.0 if sp < -1.0 else sp))
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return (roll, pitch, yaw)
+
+
 class Simulation:
     """One simulated vehicle in its own PyBullet client (several may coexist).
 
@@ -148,14 +164,16 @@ class Simulation:
         streams = np.random.SeedSequence(seed).spawn(4)
         self._wind = WindField(scene.wind, self.dt, np.random.default_rng(streams[0]))
         ss = scene.sensors
-        self._gps = Sensor(ss.gps, np.random.default_rng(streams[1]))
-        self._euler = Sensor(ss.euler, np.random.default_rng(streams[2]))
-        self._accel = Sensor(ss.accelerometer, np.random.default_rng(streams[3]))
-        self._rated = [s for s in (self._gps, self._euler, self._accel) if s.period is not None]
+        self._gps = Sensor(ss.gps, np.random.default_rng(streams[1]), _gps_truth)
+        self._euler = Sensor(ss.euler, np.random.default_rng(streams[2]), _euler_truth)
+        self._accel = Sensor(ss.accelerometer, np.random.default_rng(streams[3]),
+                             self._accel_truth)
+        self._rated = [s for s in (self._gps, self._euler, self._accel)
+                       if s.period is not None]
         self._read_state()
         self._v_prev = self._v
         self._pv_prev = self._pv
-        self._sample_due(force=True)
+        self._sample_due(0.0, self._snapshot(), force=True)
         sc, af, pl = scene, scene.airframe, scene.payload
         # Constants of the hot loop, unpacked once per step() call.
         self._hot = (
@@ -573,9 +591,7 @@ class Simulation:
                 if fault is not None:
                     break
             if steps * dt >= due:
-                self._store(pos, q, v, w, pp, pv, v_prev, pv_prev, steps)
-                self._sample_due()
-                due = self._due
+                due = self._sample_due(steps * dt, (pos, q, v, v_prev))
         self._omega[:] = [w0, w1, w2, w3, w4, w5]
         self._tension, self._pay_force = tension, pay_force
         self._store(pos, q, v, w, pp, pv, v_prev, pv_prev, steps)
@@ -594,37 +610,37 @@ class Simulation:
         return self.fault
 
     # ------------------------------------------------------------------------- sensors
-    def _true_accel_body(self) -> Vec3:
-        """Specific force a - g in body axes from the last step's velocity change."""
-        v, v0, dt, g = self._v, self._v_prev, self.dt, self.scene.gravity
+    def _accel_truth(self, snap: Snapshot) -> Vec3:
+        """Specific force a - g in body axes from the velocity change over one step."""
+        _, q, v, v0 = snap
+        dt, g = self.dt, self.scene.gravity
         ax, ay, az = (v[0] - v0[0]) / dt, (v[1] - v0[1]) / dt, (v[2] - v0[2]) / dt + g
-        r = _rotation(*self._q)
+        r = _rotation(*q)
         return (r[0] * ax + r[3] * ay + r[6] * az,
                 r[1] * ax + r[4] * ay + r[7] * az,
                 r[2] * ax + r[5] * ay + r[8] * az)
 
-    def _true_euler(self) -> Vec3:
-        e = p.getEulerFromQuaternion(self._q, physicsClientId=self._client)
-        return (e[0], e[1], e[2])
+    def _snapshot(self) -> Snapshot:
+        return (self._p, self._q, self._v, self._v_prev)
 
-    def _sample_due(self, force: bool = False) -> None:
-        t = self.time
-        for s in self._rated:
-            if force or t >= s.next_time - 1e-12:
-                if s is self._gps:
-                    s.sample(self._p, t)
-                elif s is self._euler:
-                    s.sample(self._true_euler(), t)
-                else:
-                    s.sample(self._true_accel_body(), t)
-        self._due = min((s.next_time for s in self._rated), default=math.inf) - 1e-12
+    def _sample_due(self, t: float, snap: Snapshot, force: bool = False) -> float:
+        """Sample the rated sensors that are due (at the first physics step at or after
+        each sample instant); return the time the next one is due."""
+        due = math.inf
+        for sensor in self._rated:
+            if force or t >= sensor.next_time - 1e-12:
+                sensor.sample(snap, t)
+            if sensor.next_time < due:
+                due = sensor.next_time
+        self._due = due - 1e-12
+        return self._due
 
     def sensors(self) -> SensorReadings:
         """Sensor readings now (noise, bias and sample-and-hold per the scene)."""
-        e = self._euler.read(self._true_euler)
+        snap = self._snapshot()
+        e = self._euler.read(snap)
         e = (e[0], e[1], math.atan2(math.sin(e[2]), math.cos(e[2])))
-        acc = self._accel.read(self._true_accel_body)
-        return SensorReadings(self.time, self._gps.read(lambda: self._p), e, acc)
+        return SensorReadings(self.time, self._gps.read(snap), e, self._accel.read(snap))
 
     # --------------------------------------------------------------------------- state
     def state(self) -> VehicleState:
@@ -654,7 +670,7 @@ class Simulation:
                 slack = False
         return VehicleState(
             time=self.time, position=self._p, velocity=self._v,
-            quaternion=self._q, euler=self._true_euler(), angular_velocity=w_body,
+            quaternion=self._q, euler=_euler_truth(self._snapshot()), angular_velocity=w_body,
             rotor_speeds=tuple(self._omega), wind=self._wind.current,
             payload_position=pp, payload_velocity=pv, cable_length=length,
             cable_tension=tension, cable_slack=slack, swing_angle=swing, fault=self.fault,

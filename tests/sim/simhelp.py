@@ -1,4 +1,5 @@
-"""Shared helpers for the simulator tests."""
+"""Shared helpers for the simulator tests (imported as a top-level module, like
+tests/check/checkhelp.py)."""
 
 from __future__ import annotations
 
@@ -7,17 +8,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-import pytest
-
-from hexafz.sim import Scene, load_scene
+from hexafz.sim import Scene
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_SCENE = REPO / "scenes" / "worlds" / "default.yaml"
-
-
-@pytest.fixture(scope="session")
-def default_scene() -> Scene:
-    return load_scene(DEFAULT_SCENE)
 
 
 def with_payload(scene: Scene, model: str, **kw: Any) -> Scene:

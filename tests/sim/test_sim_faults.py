@@ -6,7 +6,7 @@ import dataclasses
 import math
 
 from hexafz.sim import Obstacle, Scene, Simulation
-from tests.sim.conftest import open_field, with_payload
+from simhelp import open_field, with_payload
 
 
 def _run(sim: Simulation, cmd: list[float], seconds: float) -> None:

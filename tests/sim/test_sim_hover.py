@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import pytest
-
 from hexafz.sim import Airframe, Scene, Simulation
-from tests.sim.conftest import open_field, with_payload
+from simhelp import open_field, with_payload
 
 
 def test_hover_command_figure(default_scene: Scene) -> None:

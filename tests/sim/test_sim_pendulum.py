@@ -6,9 +6,8 @@ import dataclasses
 import math
 
 import pytest
-
 from hexafz.sim import Scene, Simulation
-from tests.sim.conftest import open_field, signed_swing_x, with_payload
+from simhelp import open_field, signed_swing_x, with_payload
 
 
 def _attach(sim: Simulation) -> tuple[float, float, float]:

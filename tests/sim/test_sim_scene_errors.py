@@ -6,10 +6,9 @@ import math
 from pathlib import Path
 
 import pytest
-
 from hexafz.sim import load_airframe, load_scene, scene_from_mapping
 from hexafz.yamlio import ConfigError, Section, load_yaml, parse_yaml
-from tests.sim.conftest import DEFAULT_SCENE, REPO
+from simhelp import DEFAULT_SCENE, REPO
 
 
 def _write(tmp_path: Path, text: str) -> Path:

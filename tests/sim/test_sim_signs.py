@@ -6,7 +6,6 @@ import dataclasses
 import math
 
 import pytest
-
 from hexafz.sim import (
     ROTOR_AZIMUTHS_RAD,
     ROTOR_NAMES,
@@ -15,7 +14,7 @@ from hexafz.sim import (
     Scene,
     Simulation,
 )
-from tests.sim.conftest import open_field, with_payload
+from simhelp import open_field, with_payload
 
 
 def test_rotor_constants() -> None:

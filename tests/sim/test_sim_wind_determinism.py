@@ -6,10 +6,9 @@ import dataclasses
 import math
 
 import numpy as np
-
 from hexafz.sim import Scene, Simulation, VehicleState, Wind
 from hexafz.sim.wind import WindField
-from tests.sim.conftest import open_field, with_payload
+from simhelp import open_field, with_payload
 
 
 def _fly(scene: Scene, seed: int, ticks: int = 50) -> list[VehicleState]:
