@@ -709,9 +709,23 @@ class Simulation:
         m, f = world(mount), world(fwd_b)
         eye = [self._p[0] + m[0], self._p[1] + m[1], self._p[2] + m[2]]
         target = [eye[0] + f[0], eye[1] + f[1], eye[2] + f[2]]
+        return self._render(w, h, eye, target, world(up_b), cam.fov)
+
+    def chase_image(self, width: int = 320, height: int = 240, distance: float = 4.0,
+                    elevation: float = 1.5) -> npt.NDArray[np.uint8]:
+        """RGB image (height x width x 3, uint8) from a chase camera ``distance`` m behind
+        the vehicle's heading and ``elevation`` m above it, looking at the vehicle."""
+        yaw = _euler_truth(self._snapshot())[2]
+        px, py, pz = self._p
+        eye = [px - distance * math.cos(yaw), py - distance * math.sin(yaw), pz + elevation]
+        target = [px, py, pz - 0.3]  # a little low, so a hanging payload is in view
+        return self._render(width, height, eye, target, [0.0, 0.0, 1.0], 1.0)
+
+    def _render(self, w: int, h: int, eye: list[float], target: list[float],
+                up: list[float], fov: float) -> npt.NDArray[np.uint8]:
         cid = self._client
-        view = p.computeViewMatrix(eye, target, world(up_b), physicsClientId=cid)
-        proj = p.computeProjectionMatrixFOV(math.degrees(cam.fov), w / h, 0.05, 200.0,
+        view = p.computeViewMatrix(eye, target, up, physicsClientId=cid)
+        proj = p.computeProjectionMatrixFOV(math.degrees(fov), w / h, 0.05, 200.0,
                                             physicsClientId=cid)
         renderer = p.ER_BULLET_HARDWARE_OPENGL if self._gui else p.ER_TINY_RENDERER
         img = p.getCameraImage(w, h, view, proj, renderer=renderer, physicsClientId=cid)

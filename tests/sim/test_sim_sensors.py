@@ -64,6 +64,8 @@ def test_camera_image(default_scene: Scene) -> None:
         assert img.std() > 5  # not a blank frame: ground, sky and a box
         default = sim.camera_image()
         assert default.shape == (scene.sensors.camera.height, scene.sensors.camera.width, 3)
+        chase = sim.chase_image(80, 60)
+        assert chase.shape == (60, 80, 3) and chase.std() > 5
 
 
 def test_euler_matches_pybullet(default_scene: Scene) -> None:
