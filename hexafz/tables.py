@@ -1,0 +1,306 @@
+"""Compiled controllers: N-D lookup tables evaluated by multilinear interpolation.
+
+A table has one axis per input (a sorted, non-uniform grid) and one value array per output.
+Inputs outside an axis clamp to its end node: exact for open shoulders, and for the legacy
+far-away end points (beyond them nothing fires and the output is its default, which is the end
+node's value). Everything the interpolation needs is precomputed at construction, so the scalar
+path (``eval1`` / ``eval_scalar``) does a bisection on a small Python list and a few float
+operations, and the batch path (``evaluate``) does a uniform-bin lookup per axis instead of a
+binary search (see ``_Locator``).
+
+Saved as ``.npz``: ``grid_<k>`` arrays, ``values`` (n_1, ..., n_d, n_out) and ``meta`` (JSON:
+names, units, semantics, source hash, error report, format version).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from bisect import bisect_right
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from itertools import product
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+FORMAT_VERSION = 1
+_LUT_BINS = 1 << 14
+
+
+class _Locator:
+    """Finds the grid cell of many points at once without a binary search.
+
+    A uniform table of bins over a core range gives each point a first guess (the cell holding
+    the bin's left edge), then ``steps`` vectorised "move right if past the next node" corrections
+    finish the job; ``steps`` is the most nodes any bin holds. Points outside the core (long
+    shoulder tails such as -1e6 .. -1) fall back to ``np.searchsorted``.
+    """
+
+    def __init__(self, g: FloatArray) -> None:
+        n = g.size
+        self.g = g
+        self.last = n - 2
+        self.gnext = np.append(g[1:-1], np.inf)  # gnext[i] = g[i+1], never step past the end
+        with np.errstate(divide="ignore"):
+            self.inv = 1.0 / np.diff(g)
+        # the core: drop tail cells that are much wider than the typical cell
+        widths = np.diff(g)
+        med = float(np.median(widths))
+        a, b = 0, n - 1
+        while b - a > 1 and widths[a] > 50.0 * med:
+            a += 1
+        while b - a > 1 and widths[b - 1] > 50.0 * med:
+            b -= 1
+        self.c0, self.c1 = float(g[a]), float(g[b])
+        span = self.c1 - self.c0
+        bins = _LUT_BINS
+        self.scale = bins / span
+        starts = self.c0 + np.arange(bins) * (span / bins)
+        self.lut = np.clip(np.searchsorted(g, starts, side="right") - 1, 0, self.last).astype(
+            np.intp
+        )
+        ends = np.append(starts[1:], self.c1)
+        inside = np.searchsorted(g, ends, side="left") - np.searchsorted(g, starts, side="right")
+        self.steps = int(max(1, inside.max()))
+        self.bins = bins
+        self.whole = a == 0 and b == n - 1
+
+    def locate(self, x: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
+        """(cell index, fraction in [0, 1]) of every point; clamps outside the grid."""
+        u = (x - self.c0) * self.scale
+        np.clip(u, 0.0, self.bins - 1, out=u)
+        idx = self.lut[u.astype(np.intp)]
+        for _ in range(self.steps):
+            idx += x >= self.gnext[idx]
+        if not self.whole:
+            out = (x < self.c0) | (x > self.c1)
+            if out.any():
+                xs = x[out]
+                idx[out] = np.clip(np.searchsorted(self.g, xs, side="right") - 1, 0, self.last)
+        t = (x - self.g[idx]) * self.inv[idx]
+        np.clip(t, 0.0, 1.0, out=t)
+        return idx, t
+
+
+@dataclass
+class CompiledController:
+    """A controller compiled to lookup tables (see ``hexafz.compile.compile_controller``)."""
+
+    grids: tuple[FloatArray, ...]
+    values: FloatArray  # (n_1, ..., n_d, n_out)
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+    semantics: str = "standard"
+    source_hash: str = ""
+    name: str = ""
+    input_units: tuple[str, ...] = ()
+    output_units: tuple[str, ...] = ()
+    #: ``ErrorReport.to_dict()`` of the compile that produced it
+    error: dict[str, Any] = field(default_factory=dict)
+    #: the ``hexafz.compile.ErrorReport`` itself when compiled in this process (not saved)
+    report: Any = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        self.grids = tuple(np.ascontiguousarray(g, dtype=np.float64) for g in self.grids)
+        self.values = np.ascontiguousarray(self.values, dtype=np.float64)
+        d = len(self.grids)
+        if self.values.ndim != d + 1 or self.values.shape[:d] != tuple(g.size for g in self.grids):
+            raise ValueError("values must have shape (*grid sizes, n_outputs)")
+        for g in self.grids:
+            if g.size < 2 or not np.all(np.diff(g) > 0):
+                raise ValueError("every grid needs at least two strictly increasing nodes")
+        self.n_inputs = d
+        self.n_outputs = int(self.values.shape[-1])
+        shape = self.values.shape[:d]
+        strides = [1] * d
+        for k in range(d - 2, -1, -1):
+            strides[k] = strides[k + 1] * shape[k + 1]
+        self._strides = strides
+        self._locators = [_Locator(g) for g in self.grids]
+        # per output, a flat copy for the batch gathers
+        self._flat = [np.ascontiguousarray(self.values[..., o]).ravel() for o in range(self.n_outputs)]
+        # scalar path: plain Python lists (bisect and float arithmetic beat numpy for one point)
+        self._glists = [g.tolist() for g in self.grids]
+        self._flists = [f.tolist() for f in self._flat]
+        self._corners = list(product((0, 1), repeat=d))
+        if d == 2 and self.n_outputs == 1:
+            self._prepare_2d()
+
+    # ---- scalar path ------------------------------------------------------------------------
+
+    def _prepare_2d(self) -> None:
+        g0, g1 = self._glists
+        v = self.values[..., 0]
+        # bilinear coefficients per cell: f = a + b*t + c*u + d*t*u (t, u in [0, 1])
+        v00 = v[:-1, :-1]
+        v10 = v[1:, :-1]
+        v01 = v[:-1, 1:]
+        v11 = v[1:, 1:]
+        coef = np.stack([v00, v10 - v00, v01 - v00, v11 - v10 - v01 + v00], axis=-1)
+        self._coef2 = coef.reshape(-1, 4)
+        self._coef2_list = [tuple(r) for r in self._coef2.tolist()]
+        self._n1c = len(g1) - 1
+        self._inv0 = (1.0 / np.diff(self.grids[0])).tolist()
+        self._inv1 = (1.0 / np.diff(self.grids[1])).tolist()
+        self._lo0, self._hi0, self._lo1, self._hi1 = g0[0], g0[-1], g1[0], g1[-1]
+        self._last0, self._last1 = len(g0) - 2, len(g1) - 2
+
+    def eval_scalar(self, x0: float, x1: float) -> float:
+        """The fast path of a 2-input, 1-output table (every flight controller): one float."""
+        g0, g1 = self._glists
+        if x0 <= self._lo0:
+            i, t = 0, 0.0
+        elif x0 >= self._hi0:
+            i, t = self._last0, 1.0
+        else:
+            i = bisect_right(g0, x0) - 1
+            t = (x0 - g0[i]) * self._inv0[i]
+        if x1 <= self._lo1:
+            j, u = 0, 0.0
+        elif x1 >= self._hi1:
+            j, u = self._last1, 1.0
+        else:
+            j = bisect_right(g1, x1) - 1
+            u = (x1 - g1[j]) * self._inv1[j]
+        a, b, c, d = self._coef2_list[i * self._n1c + j]
+        return a + b * t + (c + d * t) * u
+
+    def eval1(self, x: Sequence[float]) -> tuple[float, ...]:
+        """One point (n_inputs values, in ``input_names`` order) -> one value per output."""
+        if self.n_inputs == 2 and self.n_outputs == 1:
+            return (self.eval_scalar(x[0], x[1]),)
+        base = 0
+        fr: list[float] = []
+        for k, g in enumerate(self._glists):
+            xk = x[k]
+            if xk != xk:
+                return tuple(math.nan for _ in range(self.n_outputs))
+            n = len(g)
+            if xk <= g[0]:
+                i, t = 0, 0.0
+            elif xk >= g[-1]:
+                i, t = n - 2, 1.0
+            else:
+                i = bisect_right(g, xk) - 1
+                t = (xk - g[i]) / (g[i + 1] - g[i])
+            base += i * self._strides[k]
+            fr.append(t)
+        out = []
+        for flist in self._flists:
+            acc = 0.0
+            for corner in self._corners:
+                w = 1.0
+                off = base
+                for k, c in enumerate(corner):
+                    if c:
+                        w *= fr[k]
+                        off += self._strides[k]
+                    else:
+                        w *= 1.0 - fr[k]
+                if w:
+                    acc += w * flist[off]
+            out.append(acc)
+        return tuple(out)
+
+    # ---- batch path -------------------------------------------------------------------------
+
+    def evaluate(self, x: npt.ArrayLike) -> FloatArray:
+        """(N, n_inputs) -> (N, n_outputs) by multilinear interpolation; (n,) -> (n_outputs,)."""
+        a = np.asarray(x, dtype=np.float64)
+        single = a.ndim == 1
+        a2 = a.reshape(1, -1) if single else a
+        if a2.ndim != 2 or a2.shape[1] != self.n_inputs:
+            raise ValueError(f"expected inputs of shape (N, {self.n_inputs}), got {a.shape}")
+        n = a2.shape[0]
+        out = np.empty((n, self.n_outputs))
+        block = 1 << 16
+        for s in range(0, n, block):
+            out[s : s + block] = self._evaluate_block(a2[s : s + block])
+        bad = np.isnan(a2).any(axis=1)
+        if bad.any():
+            out[bad] = np.nan
+        return out[0] if single else out
+
+    def _evaluate_block(self, x: FloatArray) -> FloatArray:
+        n = x.shape[0]
+        cols = [np.ascontiguousarray(x[:, k]) for k in range(self.n_inputs)]
+        locs = [loc.locate(c) for loc, c in zip(self._locators, cols, strict=True)]
+        if self.n_inputs == 2 and self.n_outputs == 1:
+            (i, t), (j, u) = locs
+            cell = i * self._n1c + j
+            c = self._coef2[cell]
+            r = c[:, 3] * t
+            r += c[:, 2]
+            r *= u
+            r += c[:, 1] * t
+            r += c[:, 0]
+            return r.reshape(n, 1)
+        base = np.zeros(n, dtype=np.intp)
+        for k, (idx, _) in enumerate(locs):
+            base += idx * self._strides[k]
+        out = np.zeros((n, self.n_outputs))
+        for corner in self._corners:
+            w = np.ones(n)
+            off = base.copy()
+            for k, c in enumerate(corner):
+                t = locs[k][1]
+                if c:
+                    w *= t
+                    off += self._strides[k]
+                else:
+                    w *= 1.0 - t
+            for o, flat in enumerate(self._flat):
+                out[:, o] += w * flat[off]
+        return out
+
+    # ---- persistence ------------------------------------------------------------------------
+
+    def metadata(self) -> dict[str, Any]:
+        return {
+            "format": "hexafz-table",
+            "version": FORMAT_VERSION,
+            "name": self.name,
+            "inputs": list(self.input_names),
+            "outputs": list(self.output_names),
+            "input_units": list(self.input_units),
+            "output_units": list(self.output_units),
+            "semantics": self.semantics,
+            "source_sha256": self.source_hash,
+            "grid": [g.size for g in self.grids],
+            "error": self.error,
+        }
+
+    def save(self, path: str | Path) -> None:
+        arrays = {f"grid_{k}": g for k, g in enumerate(self.grids)}
+        meta = np.array(json.dumps(self.metadata()))
+        with open(path, "wb") as fh:
+            np.savez_compressed(fh, values=self.values, meta=meta, **arrays)  # type: ignore[arg-type]
+
+
+class TableFormatError(ValueError):
+    """A file that is not a hexafz table."""
+
+
+def load(path: str | Path) -> CompiledController:
+    """Read a table written by :meth:`CompiledController.save`."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            if meta.get("format") != "hexafz-table":
+                raise TableFormatError(f"{path}: not a hexafz table")
+            d = len(meta["inputs"])
+            grids = tuple(np.array(z[f"grid_{k}"]) for k in range(d))
+            values = np.array(z["values"])
+    except (OSError, KeyError, ValueError, json.JSONDecodeError) as exc:
+        if isinstance(exc, TableFormatError):
+            raise
+        raise TableFormatError(f"{path}: cannot read table ({exc})") from None
+    return CompiledController(
+        grids, values, tuple(meta["inputs"]), tuple(meta["outputs"]), meta.get("semantics", ""),
+        meta.get("source_sha256", ""), meta.get("name", ""), tuple(meta.get("input_units", ())),
+        tuple(meta.get("output_units", ())), meta.get("error", {}),
+    )
