@@ -38,6 +38,8 @@ FloatArray = npt.NDArray[np.float64]
 DEFAULT_REL_TOL = 0.002
 #: tolerance mode stops refining at this many table nodes in all (per axis: its d-th root)
 MAX_TOTAL_NODES = 1 << 14
+#: cells are not bisected below (narrowest breakpoint gap) / this
+MIN_SPLIT_FRACTION = 256.0
 #: width of the sliver that carries a jump, relative to max(1, |position|)
 JUMP_WIDTH = 1e-9
 #: cap on the points of one exact evaluation during refinement (bounds memory and time)
@@ -280,6 +282,13 @@ def compile_controller(
             out[todo] = _exact(controller, pts, semantics)
         return out
 
+    # never bisect below a fraction of the narrowest breakpoint gap: near a universe edge where
+    # every set vanishes the surface has a 0/0 corner that bisection would chase forever
+    min_width = []
+    for g in axes:
+        w = np.diff(g)
+        w = w[w > 1e-6 * (g[-1] - g[0])]
+        min_width.append(float(w.min()) / MIN_SPLIT_FRACTION if w.size else 0.0)
     target = resolution
     while True:
         table = grid_values(axes, nodes_cache)
@@ -300,7 +309,7 @@ def compile_controller(
         for k, g in enumerate(axes):
             other = tuple(j for j in range(len(axes)) if j != k)
             slab = rel.max(axis=other) if other else rel
-            slab = np.where(masks[k], 0.0, slab)
+            slab = np.where(masks[k] | (np.diff(g) < 2.0 * min_width[k]), 0.0, slab)
             if target is not None:
                 room = target - g.size
                 if room <= 0:

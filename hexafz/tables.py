@@ -28,59 +28,70 @@ import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
 FORMAT_VERSION = 1
-_LUT_BINS = 1 << 14
 
 
 class _Locator:
-    """Finds the grid cell of many points at once without a binary search.
+    """Finds the grid cells of many points at once without a binary search per point.
 
-    A uniform table of bins over a core range gives each point a first guess (the cell holding
-    the bin's left edge), then ``steps`` vectorised "move right if past the next node" corrections
-    finish the job; ``steps`` is the most nodes any bin holds. Points outside the core (long
-    shoulder tails such as -1e6 .. -1) fall back to ``np.searchsorted``.
+    Two levels of uniform bins: the axis is cut into ``_L1`` bins; a bin holding several nodes
+    gets its own uniform sub-bins, fine enough to separate them (up to ``_L2``). A point's
+    sub-bin gives a first guess (the cell holding the sub-bin's left edge), then ``steps``
+    vectorised "move right if past the next node" corrections finish; ``steps`` is the most
+    nodes any sub-bin holds. Twin nodes of a jump sliver share a sub-bin, which costs one step.
+    If the grid is too clustered for that (``steps`` > 8), it falls back to ``np.searchsorted``.
     """
+
+    _L1 = 4096
+    _L2 = 1 << 16
 
     def __init__(self, g: FloatArray) -> None:
         n = g.size
         self.g = g
         self.last = n - 2
-        self.gnext = np.append(g[1:-1], np.inf)  # gnext[i] = g[i+1], never step past the end
-        with np.errstate(divide="ignore"):
-            self.inv = 1.0 / np.diff(g)
-        # the core: drop tail cells that are much wider than the typical cell
-        widths = np.diff(g)
-        med = float(np.median(widths))
-        a, b = 0, n - 1
-        while b - a > 1 and widths[a] > 50.0 * med:
-            a += 1
-        while b - a > 1 and widths[b - 1] > 50.0 * med:
-            b -= 1
-        self.c0, self.c1 = float(g[a]), float(g[b])
-        span = self.c1 - self.c0
-        bins = _LUT_BINS
-        self.scale = bins / span
-        starts = self.c0 + np.arange(bins) * (span / bins)
-        self.lut = np.clip(np.searchsorted(g, starts, side="right") - 1, 0, self.last).astype(
-            np.intp
-        )
-        ends = np.append(starts[1:], self.c1)
-        inside = np.searchsorted(g, ends, side="left") - np.searchsorted(g, starts, side="right")
-        self.steps = int(max(1, inside.max()))
-        self.bins = bins
-        self.whole = a == 0 and b == n - 1
+        self.gnext = np.append(g[1:-1], np.inf)  # gnext[i] = g[i+1]; never step past the end
+        self.inv = 1.0 / np.diff(g)
+        lo, hi = float(g[0]), float(g[-1])
+        self.lo = lo
+        m1 = self._L1
+        self.scale1 = m1 / (hi - lo)
+        edges = lo + np.arange(m1 + 1) * ((hi - lo) / m1)
+        count = np.searchsorted(g, edges[1:], "left") - np.searchsorted(g, edges[:-1], "right")
+        offs = np.zeros(m1, dtype=np.intp)
+        nsub = np.ones(m1, dtype=np.intp)
+        gaps = np.diff(g)
+        for i in np.nonzero(count > 1)[0]:
+            inside = g[(g > edges[i]) & (g < edges[i + 1])]
+            pts = np.concatenate([[edges[i]], inside, [edges[i + 1]]])
+            d = np.diff(pts)
+            d = d[d > 1e-6 * (edges[i + 1] - edges[i])]  # ignore sliver twins
+            need = (edges[i + 1] - edges[i]) / d.min() if d.size else 1.0
+            nsub[i] = int(min(self._L2, max(1, math.ceil(2.0 * need))))
+        offs[1:] = np.cumsum(nsub)[:-1]
+        starts = np.concatenate([edges[i] + np.arange(nsub[i]) * ((edges[i + 1] - edges[i]) / nsub[i])
+                                 for i in range(m1)])
+        ends = np.append(starts[1:], hi)
+        self.lut = np.clip(np.searchsorted(g, starts, "right") - 1, 0, self.last).astype(np.intp)
+        self.offs = offs
+        self.sub_scale = nsub.astype(np.float64) * self.scale1  # sub-bins per unit length
+        self.nsub_max = (nsub - 1).astype(np.float64)
+        self.bin_lo = edges[:-1]
+        inside_n = np.searchsorted(g, ends, "left") - np.searchsorted(g, starts, "right")
+        self.steps = int(max(1, inside_n.max()))
+        self.fallback = self.steps > 8 or not bool(np.all(gaps > 0))
 
     def locate(self, x: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
         """(cell index, fraction in [0, 1]) of every point; clamps outside the grid."""
-        u = (x - self.c0) * self.scale
-        np.clip(u, 0.0, self.bins - 1, out=u)
-        idx = self.lut[u.astype(np.intp)]
-        for _ in range(self.steps):
-            idx += x >= self.gnext[idx]
-        if not self.whole:
-            out = (x < self.c0) | (x > self.c1)
-            if out.any():
-                xs = x[out]
-                idx[out] = np.clip(np.searchsorted(self.g, xs, side="right") - 1, 0, self.last)
+        if self.fallback:
+            idx = np.clip(np.searchsorted(self.g, x, side="right") - 1, 0, self.last)
+        else:
+            u = (x - self.lo) * self.scale1
+            np.clip(u, 0.0, self._L1 - 1, out=u)
+            b = u.astype(np.intp)
+            v = (x - self.bin_lo[b]) * self.sub_scale[b]
+            np.clip(v, 0.0, self.nsub_max[b], out=v)
+            idx = self.lut[self.offs[b] + v.astype(np.intp)]
+            for _ in range(self.steps):
+                idx += x >= self.gnext[idx]
         t = (x - self.g[idx]) * self.inv[idx]
         np.clip(t, 0.0, 1.0, out=t)
         return idx, t
