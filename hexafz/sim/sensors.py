@@ -36,54 +36,61 @@ Snapshot = tuple[Any, ...]
 """The simulation state a sensor's truth function reads (kept as-is, converted lazily)."""
 
 
+_BLOCK = 4096  # samples of noise drawn per numpy call
+
+
 class Sensor:
     """One 3-axis sensor. ``truth`` maps a state snapshot to the true value.
 
-    A rated sensor's sample costs almost nothing in the physics loop: the snapshot and the
-    noise are taken at the sample instant, the truth is computed on the first read.
+    A rated sensor's sample costs almost nothing in the physics loop: it records the
+    state snapshot and the sample's index; truth and noise are computed on the first read.
+    Sample k always gets the k-th noise draw of the sensor's own stream, so the noise
+    does not depend on when (or whether) readings are taken.
     """
 
     def __init__(self, spec: SensorSpec, rng: np.random.Generator,
                  truth: Callable[[Snapshot], Vec3]) -> None:
         self.spec = spec
         self.truth = truth
-        self._rng = rng
+        self.rate = spec.rate
         self.period = 1.0 / spec.rate if spec.rate is not None else None
         self.next_time = 0.0 if self.period is not None else float("inf")
+        self.count = 0  # samples taken (rated) or readings given (unrated)
+        self._rng = rng
         self._held: Vec3 = (0.0, 0.0, 0.0)
-        self._pending: tuple[Snapshot, Vec3] | None = None
+        self._pending: Snapshot | None = None
         self._buf: list[float] = []
-        self._i = 0
+        self._buf_start = 0  # index of the first sample the buffer covers
+        self._buf_end = 0
 
-    def _noise(self) -> Vec3:
+    def _noise(self, k: int) -> Vec3:
+        """Bias plus the k-th noise draw (k never decreases between calls)."""
         b, std = self.spec.bias, self.spec.noise_std
         if std <= 0.0:
             return b
-        i = self._i
-        if i + 3 > len(self._buf):
-            # Normals in blocks: one numpy call per 4096 samples, not one per sample.
-            self._buf = (self._rng.standard_normal(3 * 4096) * std).tolist()
-            i = 0
+        while k >= self._buf_end:
+            self._buf = (self._rng.standard_normal(3 * _BLOCK) * std).tolist()
+            self._buf_start, self._buf_end = self._buf_end, self._buf_end + _BLOCK
+        i = 3 * (k - self._buf_start)
         n = self._buf
-        self._i = i + 3
         return (b[0] + n[i], b[1] + n[i + 1], b[2] + n[i + 2])
 
     def sample(self, snapshot: Snapshot, time: float) -> None:
         """Take a held sample at ``time`` (rated sensors only)."""
-        assert self.period is not None
-        self._pending = (snapshot, self._noise())
-        # Advance on the fixed grid so the average rate is exact.
-        while self.next_time <= time + 1e-12:
-            self.next_time += self.period
+        assert self.rate is not None
+        self._pending = snapshot
+        # Sample instants are k / rate; count them from the time, so float sums never drift.
+        self.count = int(time * self.rate + 1e-9) + 1
+        self.next_time = self.count / self.rate
 
     def read(self, snapshot: Snapshot) -> Vec3:
         """Current reading; ``snapshot`` (the state now) is used only when unrated."""
         if self.period is None:
-            t, n = self.truth(snapshot), self._noise()
+            t, n = self.truth(snapshot), self._noise(self.count)
+            self.count += 1
             return (t[0] + n[0], t[1] + n[1], t[2] + n[2])
         if self._pending is not None:
-            snap, n = self._pending
-            t = self.truth(snap)
+            t, n = self.truth(self._pending), self._noise(self.count - 1)
             self._held = (t[0] + n[0], t[1] + n[1], t[2] + n[2])
             self._pending = None
         return self._held

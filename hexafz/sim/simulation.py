@@ -156,6 +156,7 @@ class Simulation:
         self._closed = False
         self._tension = 0.0
         self._pay_force: Vec3 = (0.0, 0.0, 0.0)
+        self._state_cache: tuple[int, VehicleState] | None = None
         try:
             self._build()
         except BaseException:
@@ -182,7 +183,7 @@ class Simulation:
             p.getLinkState, p.getContactPoints, self.dt, self._alpha, self._k,
             *self._rx, *self._ry, *self._rq, *af.drag_linear, *af.drag_quadratic,
             *af.drag_angular, self._rigid, self._elastic, pl.active, self._pay_drag,
-            *pl.attach_point, pl.cable_length, pl.stiffness, pl.damping, self._wind.step,
+            *pl.attach_point, pl.cable_length, pl.stiffness, pl.damping, None,
             self._wind.gusty, *sc.world.bounds_min, *sc.world.bounds_max,
             math.cos(sc.limits.max_tilt), sc.limits.crash_speed, self._near, af.radius + 0.3,
             self._ground, self._obstacles,
@@ -418,6 +419,7 @@ class Simulation:
             p.resetBaseVelocity(self._pay, [0, 0, 0], [0, 0, 0], physicsClientId=cid)
         self._read_state()
         self._pv_prev = self._pv
+        self._state_cache = None
 
     def step(self, commands: Sequence[float], n_steps: int = 1) -> Fault | None:
         """Hold ``commands`` (six fractions of max thrust, clipped to [0, 1]) for ``n_steps``
@@ -448,13 +450,17 @@ class Simulation:
         (cid, veh, pay, apply_force, apply_torque, step_sim, get_pose, get_vel, get_link,
          contacts, dt, alpha, k, rx0, rx1, rx2, rx3, rx4, rx5, ry0, ry1, ry2, ry3, ry4, ry5,
          rq0, rq1, rq2, rq3, rq4, rq5, cl0, cl1, cl2, cq0, cq1, cq2, ca0, ca1, ca2, rigid,
-         elastic, has_payload, cd, a0, a1, a2, cable, stiff, damp, wind_step, gusty, lo0, lo1,
+         elastic, has_payload, cd, a0, a1, a2, cable, stiff, damp, _unused, gusty, lo0, lo1,
          lo2, hi0, hi1, hi2, cos_tilt_max, crash_speed, near, ground_near, ground,
          obstacles) = self._hot
         sqrt, floor = math.sqrt, math.floor
         c0, c1, c2, c3, c4, c5 = self._omega_cmd
         w0, w1, w2, w3, w4, w5 = self._omega
-        wind = self._wind.current
+        wind_field = self._wind
+        wind = wind_field.current
+        ga, (gb0, gb1, gb2), (ws0, ws1, ws2) = wind_field.a, wind_field.b, wind_field.steady
+        gu0, gu1, gu2 = wind_field.gust
+        gbuf, gi = wind_field.buf, wind_field.index
         pos, q, v, w = self._p, self._q, self._v, self._w
         pp, pv = self._pp, self._pv
         v_prev, pv_prev = self._v_prev, self._pv_prev
@@ -475,8 +481,14 @@ class Simulation:
             tx = ry0 * t0 + ry1 * t1 + ry2 * t2 + ry3 * t3 + ry4 * t4 + ry5 * t5
             ty = -(rx0 * t0 + rx1 * t1 + rx2 * t2 + rx3 * t3 + rx4 * t4 + rx5 * t5)
             tz = rq0 * t0 + rq1 * t1 + rq2 * t2 + rq3 * t3 + rq4 * t4 + rq5 * t5
-            if gusty:
-                wind = wind_step()
+            if gusty:  # Gauss-Markov gusts inlined (see wind.py); normals from a block
+                if gi + 3 > len(gbuf):
+                    gbuf, gi = wind_field.normals(), 0
+                gu0 = ga * gu0 + gb0 * gbuf[gi]
+                gu1 = ga * gu1 + gb1 * gbuf[gi + 1]
+                gu2 = ga * gu2 + gb2 * gbuf[gi + 2]
+                gi += 3
+                wind = (ws0 + gu0, ws1 + gu1, ws2 + gu2)
             qx, qy, qz, qw = q
             xx, yy, zz = qx * qx, qy * qy, qz * qz
             xy, xz, yz = qx * qy, qx * qz, qy * qz
@@ -593,6 +605,8 @@ class Simulation:
             if steps * dt >= due:
                 due = self._sample_due(steps * dt, (pos, q, v, v_prev))
         self._omega[:] = [w0, w1, w2, w3, w4, w5]
+        if gusty:
+            wind_field.store(gu0, gu1, gu2, gbuf, gi)
         self._tension, self._pay_force = tension, pay_force
         self._store(pos, q, v, w, pp, pv, v_prev, pv_prev, steps)
         if fault is not None:
@@ -607,6 +621,7 @@ class Simulation:
 
     def _set_fault(self, kind: str, reason: str) -> Fault:
         self.fault = Fault(kind, reason, self.time)
+        self._state_cache = None
         return self.fault
 
     # ------------------------------------------------------------------------- sensors
@@ -628,11 +643,11 @@ class Simulation:
         each sample instant); return the time the next one is due."""
         due = math.inf
         for sensor in self._rated:
-            if force or t >= sensor.next_time - 1e-12:
+            if force or t >= sensor.next_time - 1e-9:
                 sensor.sample(snap, t)
             if sensor.next_time < due:
                 due = sensor.next_time
-        self._due = due - 1e-12
+        self._due = due - 1e-9
         return self._due
 
     def sensors(self) -> SensorReadings:
@@ -644,6 +659,10 @@ class Simulation:
 
     # --------------------------------------------------------------------------- state
     def state(self) -> VehicleState:
+        """The true state now (cached until the next physics step)."""
+        cached = self._state_cache
+        if cached is not None and cached[0] == self.steps:
+            return cached[1]
         r = _rotation(*self._q)
         w = self._w
         w_body = (r[0] * w[0] + r[3] * w[1] + r[6] * w[2],
@@ -668,13 +687,12 @@ class Simulation:
             else:
                 tension = self._rigid_tension(d, length)
                 slack = False
-        return VehicleState(
-            time=self.time, position=self._p, velocity=self._v,
-            quaternion=self._q, euler=_euler_truth(self._snapshot()), angular_velocity=w_body,
-            rotor_speeds=tuple(self._omega), wind=self._wind.current,
-            payload_position=pp, payload_velocity=pv, cable_length=length,
-            cable_tension=tension, cable_slack=slack, swing_angle=swing, fault=self.fault,
-        )
+        state = VehicleState(  # positional: NamedTuple keywords cost twice as much
+            self.time, self._p, self._v, self._q, _euler_truth(self._snapshot()), w_body,
+            tuple(self._omega), self._wind.current, pp, pv, length, tension, slack, swing,
+            self.fault)
+        self._state_cache = (self.steps, state)
+        return state
 
     def _rigid_tension(self, d: Vec3, length: float) -> float:
         """Rod force on the payload from its momentum balance over the last step:

@@ -23,39 +23,49 @@ _BLOCK = 4096
 
 
 class WindField:
+    """Wind velocity (m/s, world ENU) = steady + gust. The simulation's hot loop inlines
+    :meth:`step` using ``a``, ``b``, ``gust``, ``buf`` and ``index``; :meth:`store` puts
+    its state back."""
+
     def __init__(self, wind: Wind, dt: float, rng: np.random.Generator) -> None:
         self.steady = wind.steady
         self.gusty = any(s > 0.0 for s in wind.gust_std)
         self._rng = rng
-        a = math.exp(-dt / wind.gust_time_constant)
-        self._a = a
-        self._b = tuple(s * math.sqrt(1.0 - a * a) for s in wind.gust_std)
+        self.a = math.exp(-dt / wind.gust_time_constant)
+        b = [s * math.sqrt(1.0 - self.a * self.a) for s in wind.gust_std]
+        self.b = (b[0], b[1], b[2])
         std = wind.gust_std
-        if self.gusty:
+        if self.gusty:  # start in the stationary distribution
             n = rng.standard_normal(3)
-            self._g = [std[0] * float(n[0]), std[1] * float(n[1]), std[2] * float(n[2])]
+            self.gust = (std[0] * float(n[0]), std[1] * float(n[1]), std[2] * float(n[2]))
         else:
-            self._g = [0.0, 0.0, 0.0]
-        self._buf: list[float] = []
-        self._i = 0
+            self.gust = (0.0, 0.0, 0.0)
+        self.buf: list[float] = []
+        self.index = 0
         self.current: tuple[float, float, float] = self._value()
 
     def _value(self) -> tuple[float, float, float]:
-        s, g = self.steady, self._g
+        s, g = self.steady, self.gust
         return (s[0] + g[0], s[1] + g[1], s[2] + g[2])
+
+    def normals(self) -> list[float]:
+        """A fresh block of standard normals (3 per step)."""
+        block: list[float] = self._rng.standard_normal(3 * _BLOCK).tolist()
+        return block
+
+    def store(self, g0: float, g1: float, g2: float, buf: list[float], index: int) -> None:
+        self.gust = (g0, g1, g2)
+        self.buf, self.index = buf, index
+        self.current = self._value()
 
     def step(self) -> tuple[float, float, float]:
         """Advance one physics step; return the wind velocity (m/s, world ENU)."""
         if not self.gusty:
             return self.current
-        i = self._i
-        if i + 3 > len(self._buf):
-            self._buf = self._rng.standard_normal(3 * _BLOCK).tolist()
-            i = 0
-        buf, a, b, g = self._buf, self._a, self._b, self._g
-        g[0] = a * g[0] + b[0] * buf[i]
-        g[1] = a * g[1] + b[1] * buf[i + 1]
-        g[2] = a * g[2] + b[2] * buf[i + 2]
-        self._i = i + 3
-        self.current = self._value()
+        i, buf = self.index, self.buf
+        if i + 3 > len(buf):
+            buf, i = self.normals(), 0
+        a, b, g = self.a, self.b, self.gust
+        self.store(a * g[0] + b[0] * buf[i], a * g[1] + b[1] * buf[i + 1],
+                   a * g[2] + b[2] * buf[i + 2], buf, i + 3)
         return self.current

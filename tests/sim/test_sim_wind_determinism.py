@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 from hexafz.sim import Scene, Simulation, VehicleState, Wind
 from hexafz.sim.wind import WindField
 from simhelp import open_field, with_payload
@@ -89,6 +90,19 @@ def test_interleaved_simulations_do_not_interfere(default_scene: Scene) -> None:
             s1.step(cmd, n_steps=4)
             together.append(s1.state())
     assert together == alone
+
+
+def test_simulation_wind_is_the_documented_process(default_scene: Scene) -> None:
+    """The hot loop's inlined gust update equals WindField.step on the same stream."""
+    scene = _gusty(default_scene)
+    with Simulation(scene, seed=21, hold_vehicle=True) as sim:  # held: no crash in 21 s
+        assert sim.step([0.0] * 6, n_steps=5000) is None  # crosses a block of normals
+        got = sim.state().wind
+    rng = np.random.default_rng(np.random.SeedSequence(21).spawn(4)[0])
+    field = WindField(scene.wind, scene.dt, rng)
+    for _ in range(5000):
+        expected = field.step()
+    assert got == pytest.approx(expected, abs=1e-12)
 
 
 def test_gust_statistics() -> None:
