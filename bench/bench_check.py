@@ -95,11 +95,16 @@ def bench_big(profile: bool) -> float:
         if prof:
             prof.disable()
         assert result.controller is not None and len(result.controller.rules) == 10_000
-        total = t_load + t_checks
+        from hexafz.lint import lint
+
+        t0 = time.perf_counter()
+        run = lint([str(rules)])  # what `hexafz check` does: load and check, the whole job
+        total = time.perf_counter() - t0
+        assert not run.diagnostics
         print(f"(b) 10,000-rule controller ({size / 1e3:.0f} kB rule file, {len(diags)} "
               f"diagnostics): parser build {t_build:.3f} s (once per process); "
               f"parse alone {t_parse:.3f} s; load (read+parse+build) {t_load:.3f} s; "
-              f"checks {t_checks:.3f} s; load+checks {total:.3f} s  target < 2 s  "
+              f"checks {t_checks:.3f} s; lint() load+checks {total:.3f} s  target < 2 s  "
               f"{'OK' if total < 2 else 'MISSED'}")
         if prof:
             out = io.StringIO()

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import hashlib
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -217,15 +217,14 @@ def compile_controller(
 
     axes_l: list[list[float]] = []
     for v in controller.inputs:
-        pts = [b for t in v.terms for b in t.shape.breakpoints()]
+        breaks = [b for t in v.terms for b in t.shape.breakpoints()]
         lo, hi = bounds.get(v.name, v.universe)
         if not lo < hi:
             raise ValueError(f"bounds of {v.name} must have lo < hi")
-        axes_l.append(_base_axis(lo, hi, pts))
+        axes_l.append(_base_axis(lo, hi, breaks))
 
     # --- jumps at breakpoints: twin nodes -------------------------------------------------
     jumps: list[Jump] = []
-    slivers: list[set[int]] = [set() for _ in axes_l]  # indices of sliver cells (after sort)
     base = [np.array(a) for a in axes_l]
     probe_axes = [np.unique(np.concatenate([a, 0.5 * (a[1:] + a[:-1])])) for a in base]
     twins: list[list[float]] = [[] for _ in axes_l]
@@ -350,9 +349,9 @@ def compile_controller(
     pts_all = [mids_pts[keep]]
     err_all = [mid_err[keep]]
     for _ in range(random_per_cell):
-        lo = np.stack([axes[k][cell_idx[k][keep]] for k in range(len(axes))], axis=1)
-        hi = np.stack([axes[k][cell_idx[k][keep] + 1] for k in range(len(axes))], axis=1)
-        rp = lo + (hi - lo) * rng.random(lo.shape)
+        cell_lo = np.stack([axes[k][cell_idx[k][keep]] for k in range(len(axes))], axis=1)
+        cell_hi = np.stack([axes[k][cell_idx[k][keep] + 1] for k in range(len(axes))], axis=1)
+        rp = cell_lo + (cell_hi - cell_lo) * rng.random(cell_lo.shape)
         re = np.abs(_exact(controller, rp, semantics) - _interp(axes, table, rp))
         pts_all.append(rp)
         err_all.append(re)

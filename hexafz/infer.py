@@ -204,13 +204,13 @@ def _plan(controller: Controller, semantics: Semantics) -> _Plan:
             zl = np.zeros((len(items), len(controller.inputs) + 1))
             pk = np.zeros(len(items))
             for j, it in enumerate(items):
-                s = terms[it.term]
-                if s.kind == "linear":
-                    zl[j, : len(s.params)] = s.params
-                elif s.kind == "constant":
-                    zc[j] = s.params[0]
+                sh = terms[it.term]
+                if sh.kind == "linear":
+                    zl[j, : len(sh.params)] = sh.params
+                elif sh.kind == "constant":
+                    zc[j] = sh.params[0]
                 else:
-                    zc[j] = peak(s)
+                    zc[j] = peak(sh)
                 pk[j] = zc[j]
             op.z_const, op.z_lin, op.peaks = zc, zl, pk
         elif all(is_piecewise_linear(terms[it.term]) for it in items):
@@ -304,7 +304,7 @@ def _fuzzify(plan: _Plan, x: FloatArray) -> FloatArray:
 def _expr(plan: _Plan, e: Expr, mu: FloatArray) -> FloatArray:
     st = plan.controller.settings
     if isinstance(e, Is):
-        m = mu[plan.offsets[e.variable] + e.term]
+        m: FloatArray = mu[plan.offsets[e.variable] + e.term]
         return 1.0 - m if e.negated else m
     vals = [_expr(plan, it, mu) for it in e.items]
     out = vals[0].copy()

@@ -82,6 +82,7 @@ class _Loader:
         self.settings: list[ast.Decl] = []
         #: (variable, term) whose definition was broken: rules naming them get no second error
         self.broken: set[tuple[str, str]] = set()
+        self._term_ix: dict[str, dict[str, int]] = {}
 
     def emit(self, code: str, message: str, span: Span, hint: str | None = None,
              related: Iterable[Related] = ()) -> None:
@@ -518,7 +519,16 @@ class _Loader:
         clean = tuple(i for i in items if i is not None)
         return m.And(clean, e.span) if isinstance(e, ast.AndExpr) else m.Or(clean, e.span)
 
+    def term_index(self, var: m.Variable) -> dict[str, int]:
+        found = self._term_ix.get(var.name)
+        if found is None:
+            found = self._term_ix[var.name] = {t.name: i for i, t in enumerate(var.terms)}
+        return found
+
     def resolve_term(self, e: ast.Premise, var: m.Variable, vi: int) -> m.Is | None:
+        index = self.term_index(var).get(e.term.text)
+        if index is not None:
+            return m.Is(vi, index, e.negated, e.span)
         names = [t.name for t in var.terms]
         if e.term.text not in names:
             if (var.name, e.term.text) in self.broken:
@@ -541,6 +551,9 @@ class _Loader:
                           did_you_mean(name, out_ix))
             return None
         var = outputs[out_ix[name]]
+        index = self.term_index(var).get(c.term.text)
+        if index is not None and not c.negated:
+            return m.Consequent(out_ix[name], index, False, c.span)
         names = [t.name for t in var.terms]
         if c.term.text not in names:
             if (name, c.term.text) in self.broken:

@@ -117,7 +117,7 @@ def peak(shape: Shape) -> float:
     trap = as_trapezoid(shape)
     p = shape.params
     if trap is not None:
-        a, b, c, d = trap
+        _, b, c, _ = trap
         lo = b if math.isfinite(b) else c
         hi = c if math.isfinite(c) else b
         return 0.5 * (lo + hi)

@@ -8,8 +8,10 @@ exactly, reports each broken line once at its own line:column, and keeps every g
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from pathlib import Path
+from typing import Final
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
@@ -65,30 +67,199 @@ def parser() -> Lark:
 
 
 def parse(source: SourceFile) -> tuple[ast.FzFile, list[Diagnostic]]:
-    """The file's AST (every line that parsed) and its syntax diagnostics."""
-    try:
-        tree = parser().parse(source.text, start="file")
-    except UnexpectedInput:
-        return _parse_by_line(source)
-    builder = _Builder(source.path, 0)
-    return ast.FzFile(source.path, tuple(builder.statements(tree))), []
+    """The file's AST (every line that parsed) and its syntax diagnostics.
+
+    Each line is a statement. The common shapes (term lines and flat ``and`` rules) are read by
+    a direct tokenizer that builds the same AST, spans included, as the grammar would; any
+    other line goes to the lark parser, which stays the definition of the language (the tests
+    check that both paths agree). A broken line is reported at its own line:column and every
+    other line is kept, so one run reports every syntax error of a file.
+    """
+    return _parse_lines(source, fast=True)
 
 
-def _parse_by_line(source: SourceFile) -> tuple[ast.FzFile, list[Diagnostic]]:
+def parse_with_grammar(source: SourceFile) -> tuple[ast.FzFile, list[Diagnostic]]:
+    """The reference path: every line through lark (what :func:`parse` must agree with)."""
+    return _parse_lines(source, fast=False)
+
+
+def _parse_lines(source: SourceFile, fast: bool) -> tuple[ast.FzFile, list[Diagnostic]]:
     statements: list[ast.Statement] = []
     diagnostics: list[Diagnostic] = []
-    lark = parser()
+    lark: Lark | None = None
+    path = source.path
     for index, raw in enumerate(source.text.split("\n")):
         text = raw.rstrip("\r")
-        if not text.strip():
+        if not text or text.isspace():
             continue
+        if fast:
+            quick = fast_statement(path, index, text)
+            if quick is _COMMENT:
+                continue
+            if quick is not None:
+                statements.append(quick)
+                continue
+        if lark is None:
+            lark = parser()
         try:
             tree = lark.parse(text, start="line")
         except UnexpectedInput as exc:
-            diagnostics.append(_syntax_diagnostic(source.path, index, text, exc))
+            diagnostics.append(_syntax_diagnostic(path, index, text, exc))
             continue
-        statements.extend(_Builder(source.path, index).statements(tree))
-    return ast.FzFile(source.path, tuple(statements)), diagnostics
+        statements.extend(_Builder(path, index).statements(tree))
+    return ast.FzFile(path, tuple(statements)), diagnostics
+
+
+# -- the direct tokenizer for the common line shapes ----------------------------------------
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*\Z")
+_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\Z")
+_KEYWORDS = frozenset({"if", "then", "is", "not", "and", "or", "with"})
+_SPECIAL = re.compile(r'[():\[\]"\v\x1c-\x1f]')
+#: token -> is it a name (and not a keyword)? Tokens repeat a lot, so remember the answer.
+_IS_NAME: dict[str, bool] = {}
+_NOWHERE = Span("", 0, 0, 0, 0)
+_new_tuple = tuple.__new__
+#: marker: the line holds only a comment
+_COMMENT: Final = ast.Section(ast.Name("", _NOWHERE), _NOWHERE)
+
+Word = tuple[int, str]  # (1-based column, text)
+
+
+def fast_statement(path: str, index: int, text: str) -> ast.Statement | None:
+    """The statement on line ``index`` (0-based), or None when it needs the full grammar."""
+    hash_at = text.find("#")
+    body = text if hash_at < 0 else text[:hash_at]
+    if not body.isascii() or _SPECIAL.search(body):
+        return None  # str.split knows more whitespace than the grammar does
+    words: list[Word] = []
+    pos = 0
+    for token in body.split():
+        pos = body.index(token, pos)
+        words.append((pos + 1, token))
+        pos += len(token)
+    if not words:
+        return _COMMENT
+    line = index + 1
+    if len(words) >= 2 and words[1][1].lower() == "if":
+        return _fast_rule(path, line, words)
+    return _fast_term(path, line, words)
+
+
+def _span(path: str, line: int, col: int, end: int) -> Span:
+    # tuple.__new__ skips NamedTuple's Python-level constructor: this runs per token
+    return _new_tuple(Span, (path, line, col, line, end))
+
+
+def _name(path: str, line: int, word: Word) -> ast.Name | None:
+    col, text = word
+    ok = _IS_NAME.get(text)
+    if ok is None:
+        ok = _IS_NAME[text] = bool(_NAME.match(text)) and text.lower() not in _KEYWORDS
+        if len(_IS_NAME) > 100_000:
+            _IS_NAME.clear()
+    if not ok:
+        return None
+    return ast.Name(text, _span(path, line, col, col + len(text)))
+
+
+def _number(path: str, line: int, word: Word) -> ast.Number | None:
+    col, text = word
+    if not _NUMBER.match(text):
+        return None
+    return ast.Number(float(text), text, _span(path, line, col, col + len(text)))
+
+
+def _whole(path: str, line: int, words: list[Word]) -> Span:
+    last_col, last = words[-1]
+    return _span(path, line, words[0][0], last_col + len(last))
+
+
+def _fast_term(path: str, line: int, words: list[Word]) -> ast.Statement | None:
+    if len(words) < 2:
+        return None
+    var = _name(path, line, words[0])
+    term = _name(path, line, words[1])
+    if var is None or term is None:
+        return None
+    rest = words[2:]
+    shape = None
+    if rest and not _NUMBER.match(rest[0][1]):
+        shape = _name(path, line, rest[0])
+        if shape is None:
+            return None
+        rest = rest[1:]
+    params = []
+    for w in rest:
+        number = _number(path, line, w)
+        if number is None:
+            return None
+        params.append(number)
+    return ast.TermDef(var, term, shape, tuple(params), _whole(path, line, words))
+
+
+def _clause(path: str, line: int, words: list[Word], i: int
+            ) -> tuple[ast.Name, ast.Name, bool, Span, int] | None:
+    """``var is [not] TERM`` at word ``i``: its parts and the index after it."""
+    n = len(words)
+    if i + 2 >= n + 1 or i + 1 >= n:
+        return None
+    var = _name(path, line, words[i])
+    if var is None or words[i + 1][1].lower() != "is":
+        return None
+    j = i + 2
+    negated = j < n and words[j][1].lower() == "not"
+    if negated:
+        j += 1
+    if j >= n:
+        return None
+    term = _name(path, line, words[j])
+    if term is None:
+        return None
+    return var, term, negated, _span(path, line, var.span.column, term.span.end_column), j + 1
+
+
+def _fast_rule(path: str, line: int, words: list[Word]) -> ast.Statement | None:
+    name = _name(path, line, words[0])
+    if name is None:
+        return None
+    n = len(words)
+    i = 2
+    premises: list[ast.Premise] = []
+    while True:
+        c = _clause(path, line, words, i)
+        if c is None or c[4] >= n:
+            return None
+        premises.append(ast.Premise(c[0], c[1], c[2], c[3]))
+        kw = words[c[4]][1].lower()
+        i = c[4] + 1
+        if kw == "then":
+            break
+        if kw != "and":
+            return None  # 'or' and anything unusual: the grammar handles precedence
+    consequents: list[ast.ConsequentDef] = []
+    weight: ast.Number | None = None
+    while True:
+        c = _clause(path, line, words, i)
+        if c is None:
+            return None
+        consequents.append(ast.ConsequentDef(c[0], c[1], c[2], c[3]))
+        i = c[4]
+        if i >= n:
+            break
+        kw = words[i][1].lower()
+        if kw == "and":
+            i += 1
+            continue
+        if kw == "with" and i + 2 == n:
+            weight = _number(path, line, words[i + 1])
+            if weight is None:
+                return None
+            break
+        return None
+    premise: ast.Expr = premises[0] if len(premises) == 1 else ast.AndExpr(
+        tuple(premises),
+        _span(path, line, premises[0].span.column, premises[-1].span.end_column))
+    return ast.RuleDef(name, premise, tuple(consequents), weight, _whole(path, line, words))
 
 
 def _describe_expected(expected: set[str] | frozenset[str]) -> str:

@@ -10,14 +10,17 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 #: files larger than this are refused rather than parsed (a guard against mistakes, not a limit
 #: any real controller reaches: the 10,000-rule benchmark file is about 800 kB)
 MAX_FILE_BYTES = 8 * 1024 * 1024
 
 
-@dataclass(frozen=True, order=True)
-class Span:
+class Span(NamedTuple):
+    """Immutable and ordered by (file, line, column, ...); a tuple because the parser makes
+    hundreds of thousands of them."""
+
     file: str
     line: int
     column: int

@@ -249,7 +249,8 @@ class CompiledController:
             r *= u
             r += c[:, 1] * t
             r += c[:, 0]
-            return r.reshape(n, 1)
+            out: FloatArray = r.reshape(n, 1)
+            return out
         base = np.zeros(n, dtype=np.intp)
         for k, (idx, _) in enumerate(locs):
             base += idx * self._strides[k]

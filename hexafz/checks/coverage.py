@@ -16,6 +16,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from hexafz import model as m
+from hexafz.checks.rulebase import conjunction_table
 from hexafz.diagnostics import Diagnostic
 
 MAX_CELLS = 500_000
@@ -129,17 +130,26 @@ def check_rule_gaps(c: m.Controller) -> Iterator[Diagnostic]:
     n = len(c.inputs)
     active: list[np.ndarray] = []
     full: list[np.ndarray] = []
+    flat_active: list[np.ndarray] = []
     for vi, (var, ps) in enumerate(zip(c.inputs, pieces, strict=True)):
         act = np.array([[_active_on(t.shape, a, b)[0] for t in var.terms] for a, b in ps])
         ful = np.array([[_active_on(t.shape, a, b)[1] for t in var.terms] for a, b in ps])
         shape = [1] * n + [len(var.terms)]
         shape[vi] = len(ps)
+        flat_active.append(act)
         active.append(act.reshape(shape))
         full.append(ful.reshape(shape))
-    fired = np.zeros([len(p) for p in pieces], dtype=bool)
-    for rule in c.rules:
-        if rule.weight > 0:
-            fired |= np.broadcast_to(_fires(rule.premise, active, full), fired.shape)
+    # the plain rules at once: cell (p1..pn) fires iff some table entry (t1..tn) has every
+    # term ti active on piece pi, a boolean tensor contraction done with integer counts
+    table, others = conjunction_table(c)
+    counts = table.astype(np.int64)
+    for act in flat_active:
+        # contract the leading term axis; the new piece axis goes last, so after n steps
+        # the axes are back in input order
+        counts = np.tensordot(counts, act.astype(np.int64), axes=([0], [1]))
+    fired = counts > 0
+    for rule in others:
+        fired |= np.broadcast_to(_fires(rule.premise, active, full), fired.shape)
     if fired.all():
         return
     boxes = _boxes(~fired)

@@ -103,16 +103,47 @@ def _boolean(e: m.Expr, grids: list[np.ndarray]) -> np.ndarray:
     return out
 
 
+def conjunction_table(c: m.Controller) -> tuple[np.ndarray, list[m.Rule]]:
+    """The rule table of the plain rules, and the other rules.
+
+    A plain rule's premise is ``v1 is A and v2 is B ...`` (no negation, each input at most
+    once): it covers one cell of the term table per combination of the inputs it leaves out.
+    Every other rule (``or``, ``not``, an input tested twice) is returned for evaluation on
+    its own. Rules of weight 0 never fire and appear in neither.
+    """
+    sizes = [len(v.terms) for v in c.inputs]
+    table = np.zeros(sizes, dtype=bool)
+    others: list[m.Rule] = []
+    for rule in c.rules:
+        if rule.weight <= 0:
+            continue
+        e = rule.premise
+        leaves = [e] if isinstance(e, m.Is) else list(e.items) if isinstance(e, m.And) else []
+        index: list[int | slice] = [slice(None)] * len(sizes)
+        plain = bool(leaves)
+        for leaf in leaves:
+            if (not isinstance(leaf, m.Is) or leaf.negated
+                    or index[leaf.variable] != slice(None)):
+                plain = False
+                break
+            index[leaf.variable] = leaf.term
+        if plain:
+            table[tuple(index)] = True
+        else:
+            others.append(rule)
+    return table, others
+
+
 def check_table(c: m.Controller) -> Iterator[Diagnostic]:
     """Combinations of one term per input that no rule's premise covers."""
     sizes = [len(v.terms) for v in c.inputs]
     cells = int(np.prod(sizes))
     if not c.rules or cells > MAX_TABLE_CELLS:
         return
-    grids = list(np.meshgrid(*[np.arange(s) for s in sizes], indexing="ij"))
-    covered = np.zeros(sizes, dtype=bool)
-    for rule in c.rules:
-        if rule.weight > 0:
+    covered, others = conjunction_table(c)
+    if others:
+        grids = list(np.meshgrid(*[np.arange(s) for s in sizes], indexing="ij"))
+        for rule in others:
             covered |= _boolean(rule.premise, grids)
     missing = np.argwhere(~covered)
     if len(missing) == 0:

@@ -230,19 +230,19 @@ class FlightController:
         phase = self.phase
         if phase == "climb" and abs(tz - p[2]) < cfg.altitude_tolerance and abs(v[2]) < 0.3:
             phase = "turn"
-        goal_x, goal_y = (self.hold_xy if phase in ("climb", "turn") else (tx, ty))
 
         # heading: face the view point, else the target while far from it, else hold
         face = self.view
         if face is None and math.hypot(tx - p[0], ty - p[1]) > cfg.face_min_distance:
             face = (tx, ty)
-        if face is not None and math.hypot(face[0] - p[0], face[1] - p[1]) > cfg.face_min_distance:
-            if phase != "climb":
-                self.yaw_setpoint = math.atan2(face[1] - p[1], face[0] - p[0])
+        if (face is not None and phase != "climb"
+                and math.hypot(face[0] - p[0], face[1] - p[1]) > cfg.face_min_distance):
+            self.yaw_setpoint = math.atan2(face[1] - p[1], face[0] - p[0])
         if phase == "turn" and abs(wrap(yaw - self.yaw_setpoint)) < cfg.heading_tolerance:
             phase = "move"
         self.phase = phase
         s["yaw_setpoint"] = self.yaw_setpoint
+        goal_x, goal_y = (self.hold_xy if phase in ("climb", "turn") else (tx, ty))
 
         # horizontal navigation
         ex, ey = goal_x - p[0], goal_y - p[1]

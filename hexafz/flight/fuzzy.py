@@ -6,10 +6,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hexafz.checks import check
+from hexafz.compile import compile_controller
 from hexafz.diagnostics import Severity
 from hexafz.flight.controller import CONTROLLERS, Lookup2
 from hexafz.loader import load_controller
 from hexafz.model import Controller, Semantics
+from hexafz.tables import CompiledController
 
 
 class ControllerSetupError(Exception):
@@ -19,7 +21,7 @@ class ControllerSetupError(Exception):
 @dataclass(frozen=True)
 class FlightControllers:
     models: dict[str, Controller]
-    tables: dict[str, object]  # name -> hexafz.tables.CompiledController
+    tables: dict[str, CompiledController]
     lookups: dict[str, Lookup2]
     semantics: Semantics
 
@@ -30,7 +32,7 @@ def rule_file(directory: Path, name: str) -> Path:
 
 def load_flight_controllers(directory: Path, semantics: Semantics) -> FlightControllers:
     models: dict[str, Controller] = {}
-    tables: dict[str, object]  # name -> hexafz.tables.CompiledController = {}
+    tables: dict[str, CompiledController] = {}
     lookups: dict[str, Lookup2] = {}
     problems: list[str] = []
     for name, (in1, in2, out) in CONTROLLERS.items():
@@ -51,7 +53,7 @@ def load_flight_controllers(directory: Path, semantics: Semantics) -> FlightCont
         compiled = compile_controller(c, semantics=semantics)
         models[name] = c
         tables[name] = compiled
-        lookups[name] = compiled.scalar2()
+        lookups[name] = compiled.eval_scalar
     if problems:
         raise ControllerSetupError("\n".join(problems))
     return FlightControllers(models, tables, lookups, semantics)

@@ -187,6 +187,8 @@ def _wind(sec: Section, default: Wind) -> Wind:
 
 
 def _waypoints(root: Section, start: tuple[float, ...], scene: Scene) -> tuple[Waypoint, ...]:
+    if not root.has("waypoints"):
+        root.done()  # a misspelt 'waypoints' is reported as that, not as a missing key
     items = root.sections("waypoints")
     if not items:
         raise root.error("waypoints" if root.has("waypoints") else None,

@@ -15,6 +15,7 @@ def flight_plots(out: Path, telemetry: TelemetryWriter, mission: Mission) -> lis
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
 
     col = telemetry.column
     t = np.asarray(col("time"))
@@ -26,7 +27,7 @@ def flight_plots(out: Path, telemetry: TelemetryWriter, mission: Mission) -> lis
     ax = fig.add_subplot(1, 2, 1)
     for o in mission.scene.world.obstacles:
         (x0, y0, _), (x1, y1, _) = o.aabb()
-        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color="0.85", zorder=0))
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color="0.85", zorder=0))
     ax.plot(x, y, lw=1.2, label="vehicle")
     px, py = np.asarray(col("payload_x")), np.asarray(col("payload_y"))
     if not np.isnan(px).all():

@@ -16,6 +16,9 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+import numpy as np
+import numpy.typing as npt
+
 from hexafz.flight.controller import CONTROLLERS, ControlConfig, FlightController
 from hexafz.flight.fuzzy import FlightControllers, load_flight_controllers
 from hexafz.flight.metrics import WaypointMetrics, rule_statistics, swing_settle_time
@@ -109,7 +112,7 @@ def fly(mission: Mission, options: FlyOptions,
     result = FlightResult(False, False, "not started", 0.0, 0.0, 0.0, out_dir=str(out))
     metrics = [WaypointMetrics(i + 1, list(w.position)) for i, w in enumerate(mission.waypoints)]
     sim: Simulation | None = None
-    frames: list[object] = []
+    frames: list[npt.NDArray[np.uint8]] = []
     started = wallclock.perf_counter()
     fc: FlightController | None = None
     try:
@@ -150,7 +153,7 @@ def fly(mission: Mission, options: FlyOptions,
 def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: FlightController,
               telemetry: TelemetryWriter, metrics: list[WaypointMetrics], result: FlightResult,
               steps: int, k_outer: int, panel: _Panel | None, realtime: bool,
-              frames: list[object]) -> None:
+              frames: list[npt.NDArray[np.uint8]]) -> None:
     waypoints = mission.waypoints
     index = 0
     wp = waypoints[0]
@@ -301,7 +304,7 @@ def _save_camera(sim: Simulation, out: Path, t: float) -> None:
 
 
 def _finish(out: Path, result: FlightResult, telemetry: TelemetryWriter, mission: Mission,
-            options: FlyOptions, frames: list[object]) -> None:
+            options: FlyOptions, frames: list[npt.NDArray[np.uint8]]) -> None:
     settle_windows = []
     for m in result.waypoints:
         if m.arrived_s is not None:
@@ -354,9 +357,9 @@ def _jsonable(value: object) -> object:
     return str(value)
 
 
-def _write_gif(path: Path, frames: list[object]) -> None:
+def _write_gif(path: Path, frames: list[npt.NDArray[np.uint8]]) -> None:
     from PIL import Image
 
-    images = [Image.fromarray(f) for f in frames]  # type: ignore[call-overload]
+    images = [Image.fromarray(f) for f in frames]
     images[0].save(path, save_all=True, append_images=images[1:],
                    duration=int(VIDEO_PERIOD_S * 1000), loop=0)
