@@ -102,14 +102,15 @@ def main() -> None:
     err7 = ["NFAR", "NNEAR", "NCLOSE", "ZERO", "PCLOSE", "PNEAR", "PFAR"]
     speed5 = ["NFAST", "NSLOW", "ZERO", "PSLOW", "PFAST"]
 
-    # stabZ: climb-speed law v_des = clip(1.2 e, -1, 1.5) m/s, throttle 0.25 per m/s of
-    # speed error, as a fraction of hover thrust.
+    # stabZ: climb-speed law v_des = clip(1.2 e, -1, 1.5) m/s, throttle 0.4 per m/s of
+    # speed error, as a fraction of hover thrust. The authority (+-45 %) covers a payload that
+    # rests on the ground (the feed-forward hover thrust carries it) and still descends.
     write("stabZ", "stabZ: altitude error and vertical speed -> collective throttle",
           ladder("uavZ_error", "m", (-10, 10), ["NFAR", "NMID", "NNEAR", "ZERO", "PNEAR",
                                                  "PMID", "PFAR"], [-2, -1, -0.3, 0, 0.3, 1, 2]),
           ladder("speed_uavZ", "m/s", (-4, 4), speed5, [-1.5, -0.75, 0, 0.75, 1.5]),
-          output("Othrottle", "hover_fraction", SEVEN, [-0.35, -0.2, -0.08, 0, 0.08, 0.2, 0.35]),
-          lambda e, v: clip(0.25 * (clip(1.2 * e, -1.0, 1.5) - v), -0.35, 0.35), "STABZ")
+          output("Othrottle", "hover_fraction", SEVEN, [-0.45, -0.28, -0.1, 0, 0.1, 0.28, 0.45]),
+          lambda e, v: clip(0.4 * (clip(1.2 * e, -1.0, 1.5) - v), -0.45, 0.45), "STABZ")
 
     # stabX / stabY: attitude PD, omega_n 8 rad/s, zeta 0.8 on the F550 roll inertia.
     att_out = [-0.08, -0.04, -0.015, 0, 0.015, 0.04, 0.08]
@@ -134,10 +135,10 @@ def main() -> None:
     # velocity.
     write("hnav", "hnav: goal distance and closing speed -> tilt toward the goal",
           Var("uav_goal_dist", "m", (0, 100), (
-              ("ZERO", "shoulder_left", (0.0, 0.8)),
-              ("NEAR", "triangle", (0.0, 0.8, 2.0)),
-              ("MID", "triangle", (0.8, 2.0, 4.5)),
-              ("FAR", "shoulder_right", (2.0, 4.5)),
+              ("ZERO", "shoulder_left", (0.0, 0.5)),
+              ("NEAR", "triangle", (0.0, 0.5, 1.5)),
+              ("MID", "triangle", (0.5, 1.5, 4.0)),
+              ("FAR", "shoulder_right", (1.5, 4.0)),
           )),
           ladder("speed_goal", "m/s", (-5, 5), ["NFAST", "NSLOW", "ZERO", "SLOW", "FAST", "WARP"],
                  [-1.5, -0.6, 0, 0.6, 1.5, 2.5]),

@@ -71,6 +71,10 @@ class ControlConfig:
     heading_tolerance: float = 0.12  # rad: "facing" in the sequential mode
     face_min_distance: float = 1.5  # m: nearer than this a heading point is not chased
     gps_gain: float = 0.35  # complementary filter: weight of a GPS fix against prediction
+    ground_z: float = 0.0  # m: hub height of the vehicle resting on the ground
+    landing_sink: float = 0.5  # m: a landing aims this far below the ground, so stabZ descends
+    touchdown_speed: float = 0.3  # m/s: on the ground and slower than this is "landed"
+    land_radius: float = 0.4  # m: a sequential landing descends once this near the spot
 
 
 class FlightController:
@@ -100,9 +104,12 @@ class FlightController:
         # setpoints (the chapter's gps*_setpoint, view*_setpoint)
         self.target = (self.pos[0], self.pos[1], self.pos[2])
         self.hold_xy = (self.pos[0], self.pos[1])
+        self.hold_z = self.pos[2]
         self.view: tuple[float, float] | None = None
         self.yaw_setpoint = yaw
         self.phase = "move"
+        self.landed = False  # on the ground with a landing target: motors idle
+        self.descending = False  # a sequential landing over its spot
         # the signals of the last tick, by the chapter's names (telemetry reads them)
         self.s: dict[str, float] = dict.fromkeys(
             ("gpsX_error", "gpsY_error", "gpsZ_error", "uavZ_error", "speed_uavZ",
@@ -119,10 +126,18 @@ class FlightController:
     def set_target(self, position: Sequence[float], view: tuple[float, float] | None) -> None:
         """A new target (the panel's ``s x y z``) and optional point to face (``y x y``)."""
         self.hold_xy = (self.target[0], self.target[1])
+        self.hold_z = self.target[2]
         self.target = (float(position[0]), float(position[1]), float(position[2]))
+        if not self.landing:
+            self.landed = False
         if view is not None:
             self.view = (float(view[0]), float(view[1]))
         self.phase = "climb" if self.cfg.priority == "sequential" else "move"
+
+    @property
+    def landing(self) -> bool:
+        """The target is on the ground (at or below the resting hub height)."""
+        return self.target[2] <= self.cfg.ground_z + 1e-9
 
     def set_view(self, view: tuple[float, float]) -> None:
         self.view = (float(view[0]), float(view[1]))
@@ -151,9 +166,25 @@ class FlightController:
             self._outer(yaw)
         self.ticks += 1
 
-        # altitude
-        z_err = self.target[2] - self.pos[2]
+        # altitude; a landing aims below the ground so that stabZ keeps descending (at the
+        # sink rate its speed terms allow) until touchdown, where the motors go idle
+        z_sp = self.target[2]
         vz = self.vel[2]
+        if self.landing:
+            off = math.hypot(self.target[0] - self.pos[0], self.target[1] - self.pos[1])
+            # hysteresis: a descent begun inside land_radius goes on until twice as far off
+            if off < cfg.land_radius or (self.descending and off < 2.0 * cfg.land_radius):
+                self.descending = self.phase == "move"
+            else:
+                self.descending = False
+            if cfg.priority != "sequential" or self.descending:
+                z_sp = cfg.ground_z - cfg.landing_sink
+            else:
+                z_sp = self.hold_z  # sequential: over the landing spot first, then descend
+            if (not self.landed and self.pos[2] < cfg.ground_z + 0.05
+                    and abs(vz) < cfg.touchdown_speed):
+                self.landed = True
+        z_err = z_sp - self.pos[2]
         throttle = self.stabZ(z_err, vz)
         # attitude
         roll_err = roll - s["roll_setpoint"]
@@ -176,10 +207,14 @@ class FlightController:
         s["yaw_error"], s["yaw_rate"] = yaw_err, yaw_rate
         s["Othrottle"], s["Oroll"], s["Opitch"], s["Oyaw"] = throttle, o_roll, o_pitch, o_yaw
 
+        out = self.commands
+        if self.landed:
+            for i in range(6):
+                out[i] = 0.0
+            return out
         # mixer
         tilt = max(math.cos(roll) * math.cos(pitch), 0.5)
         collective = cfg.hover_command * (1.0 + throttle) / tilt
-        out = self.commands
         sn, cs, rc = self._sin, self._cos, self._react
         for i in range(6):
             u = collective + o_roll * sn[i] - o_pitch * cs[i] + o_yaw * rc[i]
@@ -228,8 +263,9 @@ class FlightController:
         s["gpsX_error"] = tx - p[0]
         s["gpsY_error"] = ty - p[1]
         phase = self.phase
-        if phase == "climb" and abs(tz - p[2]) < cfg.altitude_tolerance and abs(v[2]) < 0.3:
-            phase = "turn"
+        if phase == "climb" and (self.landing or (abs(tz - p[2]) < cfg.altitude_tolerance
+                                                  and abs(v[2]) < 0.3)):
+            phase = "turn"  # a landing descends last, over the spot (see tick)
 
         # heading: face the view point, else the target while far from it, else hold
         face = self.view

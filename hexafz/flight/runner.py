@@ -125,6 +125,7 @@ def fly(mission: Mission, options: FlyOptions,
             ticks_per_outer=k_outer,
             priority=mission.priority,
             gravity=scene.gravity,
+            ground_z=scene.airframe.height / 2.0,
         )
         fc = FlightController(fcs.lookups, config, scene.start_position, scene.start_yaw)
         fc.record = {name: [] for name in CONTROLLERS}
@@ -223,10 +224,12 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
             if departing is not None and fc.phase == "move":
                 departing.departed_s = t
                 departing = None
-            landing = wp.position[2] <= 0.0
-            on_ground = st.position[2] < mission.scene.airframe.height
-            if (first_inside is not None and t - first_inside >= ARRIVAL_HOLD_S
-                    and speed < ARRIVAL_SPEED and (on_ground or not landing)):
+            # a landing is reached on touchdown (motors idle), a waypoint in the air after
+            # holding inside its tolerance, slowly, for ARRIVAL_HOLD_S
+            arrived = (fc.landed if fc.landing else
+                       first_inside is not None and t - first_inside >= ARRIVAL_HOLD_S
+                       and speed < ARRIVAL_SPEED)
+            if arrived and dist < wp.tolerance:
                 m.reached = True
                 m.arrived_s = t
                 m.final_error_m = dist

@@ -7,7 +7,7 @@ wind: {speed: 3.0, direction: 45, gust: 1.0}
 seed: 7
 waypoints:
   - {position: [0, 0, 4]}
-  - {position: [12, 6, 6], heading: [20, 6]}
-  - {move: [-6, 8, 0], tolerance: 0.5}
+  - {position: [14, 2, 6], heading: [20, 6]}
+  - {move: [-10, 4, 0], tolerance: 0.5}
   - {position: [-4, 10, 3], heading: [0, 0]}
   - {position: [-4, 10, 0]}

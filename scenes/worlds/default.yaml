@@ -19,7 +19,7 @@ world:
     - {type: tree, position: [-22, -10], height: 8.0, trunk_radius: 0.2, canopy_radius: 2.2}
     - {type: tree, position: [5, -26], height: 5.5, trunk_radius: 0.15, canopy_radius: 1.5}
     - {type: tree, position: [28, 25], height: 10.0, trunk_radius: 0.3, canopy_radius: 3.0}
-    - {type: box, position: [-8, 12], size: [4.0, 3.0, 2.5], yaw: 0.3}
+    - {type: box, position: [-6, 20], size: [4.0, 3.0, 2.5], yaw: 0.3}
     - {type: box, position: [18, -5], size: [6.0, 2.0, 3.0], yaw: -0.6}
     - {type: box, position: [-25, 5], size: [3.0, 3.0, 4.0], yaw: 0.0}
     - {type: box, position: [10, 28], size: [5.0, 4.0, 2.0], yaw: 1.1}
