@@ -87,7 +87,7 @@ def test_out_dir_that_holds_files_is_refused(tmp_path: Path) -> None:
 
 def test_relative_moves_and_defaults() -> None:
     m = load_mission(MISSIONS / "hard-heavy-windy.yaml")
-    assert m.waypoints[2].position == pytest.approx((6.0, 14.0, 6.0))  # move [-6, 8, 0]
+    assert m.waypoints[2].position == pytest.approx((4.0, 6.0, 6.0))  # move [-10, 4, 0]
     assert m.scene.payload.model == "elastic" and m.scene.payload.mass == 0.6
     # wind 3 m/s FROM 45 degrees (north-east) blows toward the south-west
     wx, wy, _ = m.scene.wind.steady
