@@ -3,7 +3,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup fly test lint bench clean
+.PHONY: setup fly test lint bench baselines clean
 
 setup: $(STAMP)
 
@@ -28,6 +28,12 @@ test: lint
 
 bench: $(STAMP)
 	$(PY) bench/run.py
+
+# regenerate the surface baselines of fz/ after a deliberate change to a set
+baselines: $(STAMP)
+	for c in stabX stabY stabZ stab_yaw hnav; do \
+	  $(VENV)/bin/hexafz surface fz/HexaPlus_r_$$c.fz --exact --resolution 41 -o fz/surfaces/$$c.csv; \
+	done
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .mypy_cache .ruff_cache
