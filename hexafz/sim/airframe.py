@@ -8,6 +8,10 @@ Rotor model (per rotor i, command ``u_i`` = fraction of maximum thrust, clipped 
     Q         = reaction_sign * torque_ratio * T                     N m, about body z
 
 so ``u = 1`` gives ``T_max = k * omega_max**2`` and, above idle, ``T = u * T_max``.
+
+Landing gear: four feet (small spheres) ``gear_height`` below the hub (the body origin,
+which is the centre of mass), at ``gear_radius`` from the hub axis at azimuths 45, 135,
+225 and 315 degrees. On flat ground the hub rests at ``rest_height`` = ``gear_height``.
 """
 
 from __future__ import annotations
@@ -41,6 +45,13 @@ class Airframe:
     drag_angular: tuple[float, float, float] = (0.002, 0.002, 0.003)  # N m/(rad/s)
     radius: float = 0.40  # m, collision disc: arm plus propeller radius
     height: float = 0.10  # m, collision disc thickness
+    gear_height: float = 0.20  # m, hub (centre of mass) down to the bottom of the feet
+    gear_radius: float = 0.15  # m, feet from the hub axis (horizontal)
+
+    @property
+    def rest_height(self) -> float:
+        """Height of the hub above flat ground when the vehicle rests on its gear (m)."""
+        return self.gear_height
 
     @property
     def max_rotor_thrust(self) -> float:
@@ -89,7 +100,15 @@ def airframe_from_section(sec: Section) -> Airframe:
                                       allow_scalar=True)),
         radius=sec.number("radius", arm + 0.125, minimum=arm),
         height=sec.positive("height", d.height),
+        gear_height=sec.positive("gear_height", d.gear_height),
+        gear_radius=sec.positive("gear_radius", d.gear_radius),
     )
+    if af.gear_height <= 0.5 * af.height:
+        raise sec.error("gear_height", f"must exceed half the disc height "
+                                       f"({0.5 * af.height:g}), got {af.gear_height:g}")
+    if af.gear_radius >= af.radius:
+        raise sec.error("gear_radius", f"must be < radius ({af.radius:g}), "
+                                       f"got {af.gear_radius:g}")
     if af.omega_min >= af.omega_max:
         raise sec.error("omega_min", f"must be < omega_max ({af.omega_max:g}), "
                                      f"got {af.omega_min:g}")

@@ -7,7 +7,8 @@ Schema (all keys optional unless marked; SI units, angles in radians)::
     vehicle: f550                # name in scenes/vehicles/, a path relative to this
                                  # file, or an inline airframe mapping (see airframe.py)
     start:
-      position: [0, 0, 2]        # m, ENU, vehicle centre of mass
+      position: [0, 0, 2]        # m, ENU: the hub (centre of mass); z at or below the
+                                 # airframe's rest_height (e.g. 0) = on the ground at x, y
       yaw: 0.0                   # rad
     payload:
       model: rigid               # rigid | elastic | none (rigid if payload is given)
@@ -188,6 +189,35 @@ class Scene:
         """Rotor command that balances vehicle plus payload weight."""
         return self.airframe.hover_command(self.payload.carried_mass, self.gravity)
 
+    @property
+    def starts_on_ground(self) -> bool:
+        """True when the start is on the ground: the world has a ground and the start
+        height is at or below the airframe's rest height (``start: [x, y, 0]``)."""
+        return self.world.ground and self.start_position[2] <= self.airframe.rest_height
+
+    @property
+    def initial_position(self) -> Vec3:
+        """Where the hub (``VehicleState.position``) is at t = 0: on the ground at
+        (x, y, rest_height) for a ground start, else ``start_position`` itself."""
+        x, y, z = self.start_position
+        return (x, y, self.airframe.rest_height) if self.starts_on_ground else (x, y, z)
+
+    def start_problem(self) -> str | None:
+        """Why this start cannot be simulated, or None. A rigid rod cannot lie slack: on
+        the ground it would lie flat and drag its payload, pulling the vehicle over as it
+        lifts off (hover commands flip it within about 1.2 s). So a rigid payload must
+        hang clear of the ground at the start; an elastic cable may lie slack."""
+        pl = self.payload
+        if pl.model != "rigid" or not self.world.ground:
+            return None
+        lowest = pl.cable_length + pl.radius - pl.attach_point[2]  # hub z to hang clear
+        if self.initial_position[2] >= lowest:
+            return None
+        where = "on the ground" if self.starts_on_ground else \
+            f"at z = {self.start_position[2]:g}"
+        return (f"a rigid payload cannot start {where}: its rod cannot lie slack (start at "
+                f"z >= {lowest:.3g} or use payload.model: elastic)")
+
 
 # ------------------------------------------------------------------------------ loading
 def _v3(v: tuple[float, ...]) -> Vec3:
@@ -357,6 +387,9 @@ def scene_from_mapping(
     for i, axis in enumerate("xyz"):
         if not world.bounds_min[i] < start_pos[i] < world.bounds_max[i]:
             raise start.error("position", f"{axis} = {start_pos[i]:g} is outside world.bounds")
+    problem = scene.start_problem()
+    if problem is not None:
+        raise start.error("position", problem)
     return scene
 
 

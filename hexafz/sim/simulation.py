@@ -66,6 +66,8 @@ ROTOR_REACTION: Final = tuple(-s for s in ROTOR_SPIN)  # sign of yaw reaction on
 Vec3 = tuple[float, float, float]
 _WORLD: Final = p.WORLD_FRAME
 _CELL: Final = 1.0  # m, grid cell of the obstacle proximity map
+_FOOT: Final = 0.015  # m, radius of a landing-gear foot (collision sphere)
+_GEAR_AZIMUTHS: Final = tuple(math.radians(a) for a in (45.0, 135.0, 225.0, 315.0))
 
 
 @dataclass(frozen=True)
@@ -85,10 +87,15 @@ class VehicleState(NamedTuple):
 
     An immutable NamedTuple (cheap to build at every controller tick); fields by name.
 
-    quaternion is (x, y, z, w) body->world. Payload fields are None without a payload.
-    cable_length is the distance attach point <-> payload centre; cable_tension (N) is the
-    pull along the cable (for the rigid rod it may be negative: compression); swing_angle
-    is the cable's angle from the world vertical (rad).
+    position is the hub: the body origin, which is the centre of mass (on flat ground at
+    rest it is ``airframe.rest_height`` up). quaternion is (x, y, z, w) body->world.
+    Payload fields are None without a payload. cable_length is the distance attach point
+    <-> payload centre; cable_tension (N) is the pull along the cable (for the rigid rod it
+    may be negative: compression); cable_slack is True when the elastic cable pulls
+    nothing (always False for the rod); swing_angle (rad) is the angle between the
+    downward world vertical and the line attach point -> payload centre, taut or slack:
+    0 for a payload hanging straight down or lying on the ground right below the attach
+    point, pi/2 level with it. on_ground: the vehicle touches the ground plane.
     """
 
     time: float
@@ -106,6 +113,7 @@ class VehicleState(NamedTuple):
     cable_slack: bool | None
     swing_angle: float | None
     fault: Fault | None
+    on_ground: bool
 
 
 def _rotation(qx: float, qy: float, qz: float, qw: float) -> tuple[float, ...]:
@@ -150,6 +158,9 @@ class Simulation:
         self.steps = 0
         self._hold = hold_vehicle
         self._gui = gui
+        problem = scene.start_problem()
+        if problem is not None:
+            raise ValueError(problem)
         self._client = p.connect(p.GUI if gui else p.DIRECT)
         if self._client < 0:
             raise RuntimeError("could not connect to PyBullet" + (" GUI" if gui else ""))
@@ -207,15 +218,36 @@ class Simulation:
         self._obstacles = self._build_obstacles(sc.world.obstacles)
         self._near = self._proximity_map(sc.world.obstacles, af.radius + 0.3)
 
-        # Vehicle: a disc for collisions; mass and inertia straight from the airframe.
-        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=af.radius, height=af.height,
-                                     physicsClientId=cid)
-        vis = self._vehicle_visual()
+        # Vehicle: a disc (rotor plane) plus four landing-gear feet for collisions; mass
+        # and inertia straight from the airframe. The hub (body origin) is the centre of
+        # mass. A ground start puts the feet on the ground (Scene.initial_position).
+        foot = min(_FOOT, 0.5 * af.gear_height)
+        feet = [[af.gear_radius * math.cos(a), af.gear_radius * math.sin(a),
+                 foot - af.gear_height] for a in _GEAR_AZIMUTHS]
+        col = p.createCollisionShapeArray(
+            [p.GEOM_CYLINDER] + [p.GEOM_SPHERE] * 4, radii=[af.radius] + [foot] * 4,
+            halfExtents=[[0.0, 0.0, 0.0]] * 5, lengths=[af.height] + [0.0] * 4,
+            collisionFramePositions=[[0.0, 0.0, 0.0], *feet],
+            collisionFrameOrientations=[[0.0, 0.0, 0.0, 1.0]] * 5, physicsClientId=cid)
+        vis = self._vehicle_visual(feet)
+        start = sc.initial_position
         yaw_q = p.getQuaternionFromEuler([0.0, 0.0, sc.start_yaw])
         base_mass = 0.0 if self._hold else af.mass
         kw: dict[str, Any] = {}
         self._rigid = pl.model == "rigid"
         self._elastic = pl.model == "elastic"
+        # Where the payload starts: hanging at rest below the attach point if it clears
+        # the ground, else lying on the ground (elastic only: see _ground_payload and
+        # Scene.start_problem, which refuses a rigid rod that cannot hang clear).
+        r = _rotation(*yaw_q)
+        a = pl.attach_point
+        attach = (start[0] + r[0] * a[0] + r[1] * a[1] + r[2] * a[2],
+                  start[1] + r[3] * a[0] + r[4] * a[1] + r[5] * a[2],
+                  start[2] + r[6] * a[0] + r[7] * a[1] + r[8] * a[2])
+        stretch = pl.mass * sc.gravity / pl.stiffness if self._elastic else 0.0
+        self.payload_starts_on_ground = (
+            pl.active and sc.world.ground
+            and attach[2] - pl.cable_length - stretch - pl.radius < 0.0)
         if self._rigid:
             # Massless rigid rod as a spherical joint at the attach point: exact cable
             # length (reduced coordinates) and cheaper than a point-to-point constraint.
@@ -233,7 +265,7 @@ class Simulation:
                 "linkInertialFrameOrientations": [[0, 0, 0, 1]], "linkParentIndices": [0],
                 "linkJointTypes": [p.JOINT_SPHERICAL], "linkJointAxis": [[0, 0, 1]],
             }
-        self._veh = p.createMultiBody(base_mass, col, vis, list(sc.start_position), yaw_q,
+        self._veh = p.createMultiBody(base_mass, col, vis, list(start), yaw_q,
                                       physicsClientId=cid, **kw)
         if base_mass > 0.0:
             p.changeDynamics(self._veh, -1, localInertiaDiagonal=list(af.inertia),
@@ -250,25 +282,32 @@ class Simulation:
                                            velocityGain=0.0, force=[0.0, 0.0, 0.0],
                                            physicsClientId=cid)
         elif self._elastic:
-            stretch = pl.mass * sc.gravity / pl.stiffness  # static equilibrium
-            r = _rotation(*yaw_q)
-            a = pl.attach_point
-            ax = sc.start_position[0] + r[0] * a[0] + r[1] * a[1] + r[2] * a[2]
-            ay = sc.start_position[1] + r[3] * a[0] + r[4] * a[1] + r[5] * a[2]
-            az = sc.start_position[2] + r[6] * a[0] + r[7] * a[1] + r[8] * a[2]
+            if self.payload_starts_on_ground:
+                where = self._ground_payload(attach, sc.start_yaw)
+            else:  # hanging at rest: the cable stretched by the payload's weight
+                where = (attach[0], attach[1], attach[2] - pl.cable_length - stretch)
             pcol = p.createCollisionShape(p.GEOM_SPHERE, radius=pl.radius, physicsClientId=cid)
             pvis = p.createVisualShape(p.GEOM_SPHERE, radius=pl.radius,
                                        rgbaColor=[0.8, 0.3, 0.1, 1], physicsClientId=cid)
-            self._pay = p.createMultiBody(pl.mass, pcol, pvis,
-                                          [ax, ay, az - pl.cable_length - stretch],
+            self._pay = p.createMultiBody(pl.mass, pcol, pvis, list(where),
                                           physicsClientId=cid)
             p.changeDynamics(self._pay, -1, linearDamping=0.0, angularDamping=0.0,
                              physicsClientId=cid)
             p.setCollisionFilterPair(self._veh, self._pay, -1, -1, 0, physicsClientId=cid)
+        # The cable's pull at t = 0: the payload's weight when it hangs, none on the ground.
+        self._tension0 = pl.mass * sc.gravity if pl.active and \
+            not self.payload_starts_on_ground else 0.0
 
         # Motor and rotor geometry, cached as plain floats for the hot loop.
         self._k = af.thrust_constant
-        self._omega = [af.hover_rotor_speed(pl.carried_mass, sc.gravity)] * 6
+        # Rotors start idle on the ground, else at the speed holding what the vehicle
+        # carries (the payload's weight only if it hangs).
+        if sc.starts_on_ground:
+            omega0 = af.omega_min
+        else:
+            carried = 0.0 if self.payload_starts_on_ground else pl.carried_mass
+            omega0 = af.hover_rotor_speed(carried, sc.gravity)
+        self._omega = [omega0] * 6
         self._omega_cmd = list(self._omega)
         self._alpha = 1.0 - math.exp(-self.dt / af.motor_time_constant)
         self._rx = tuple(af.arm_length * math.cos(a) for a in ROTOR_AZIMUTHS_RAD)
@@ -276,6 +315,28 @@ class Simulation:
         self._rq = tuple(r * af.torque_ratio for r in ROTOR_REACTION)
         self._pay_drag = 0.5 * sc.world.air_density * pl.drag_coefficient * math.pi \
             * pl.radius**2 if pl.active else 0.0
+
+    def _ground_payload(self, attach: Vec3, yaw: float) -> Vec3:
+        """Where an elastic payload lies on the ground (z = radius) at the start: right
+        below the attach point if the sphere fits under it, else just behind the vehicle's
+        tail. Either way the cable is slack (shorter than its length)."""
+        r = self.scene.payload.radius
+        if attach[2] >= 2.0 * r:
+            return (attach[0], attach[1], r)
+        return (attach[0] - 2.0 * r * math.cos(yaw), attach[1] - 2.0 * r * math.sin(yaw), r)
+
+    def _set_rod(self, body_q: Sequence[float], angle: float, azimuth: float) -> None:
+        """Turn the rigid rod (spherical joint) to ``angle`` rad from the world's downward
+        vertical, toward world azimuth ``azimuth``, at rest; ``body_q`` is the vehicle's
+        orientation (x, y, z, w)."""
+        cid = self._client
+        axis = (math.sin(azimuth), -math.cos(azimuth), 0.0)
+        swing_w = p.getQuaternionFromAxisAngle(axis, angle, physicsClientId=cid)
+        _, inv_q = p.invertTransform([0, 0, 0], body_q, physicsClientId=cid)
+        _, q_joint = p.multiplyTransforms([0, 0, 0], inv_q, [0, 0, 0], swing_w,
+                                          physicsClientId=cid)
+        p.resetJointStateMultiDof(self._veh, 0, targetValue=list(q_joint),
+                                  targetVelocity=[0.0, 0.0, 0.0], physicsClientId=cid)
 
     def _build_obstacles(self, obstacles: Sequence[Obstacle]) -> int:
         """All obstacles as one static compound body (many bodies slow every step)."""
@@ -335,32 +396,42 @@ class Simulation:
                     near[(i, j)] = max(near.get((i, j), -math.inf), top)
         return near
 
-    def _vehicle_visual(self) -> int:
+    def _vehicle_visual(self, feet: list[list[float]]) -> int:
+        """Hub, arms, rotor discs and landing-gear legs: 15 shapes (PyBullet takes at most
+        16 in one visual shape array, so opposite side arms share one bar)."""
         af = self.scene.airframe
         types, radii, halves, lengths, poss, orns, colours = [], [], [], [], [], [], []
-        types.append(p.GEOM_CYLINDER)
-        radii.append(0.09)
-        halves.append([0.0, 0.0, 0.0])
-        lengths.append(0.05)
-        poss.append([0.0, 0.0, 0.0])
-        orns.append([0.0, 0.0, 0.0, 1.0])
-        colours.append([0.2, 0.2, 0.2, 1.0])
+
+        def add(kind: int, radius: float, half: list[float], length: float,
+                pos: list[float], orn: Sequence[float], colour: list[float]) -> None:
+            types.append(kind)
+            radii.append(radius)
+            halves.append(half)
+            lengths.append(length)
+            poss.append(pos)
+            orns.append(list(orn))
+            colours.append(colour)
+
+        level = (0.0, 0.0, 0.0, 1.0)
+        add(p.GEOM_CYLINDER, 0.09, [0.0] * 3, 0.05, [0.0] * 3, level, [0.2, 0.2, 0.2, 1.0])
+        arm = af.arm_length
+        for i in (0, 3):  # FRONT (red: the nose) and REAR as half arms
+            az = ROTOR_AZIMUTHS_RAD[i]
+            add(p.GEOM_BOX, 0.0, [0.5 * arm, 0.012, 0.01], 0.0,
+                [0.5 * arm * math.cos(az), 0.5 * arm * math.sin(az), 0.0],
+                p.getQuaternionFromEuler([0.0, 0.0, az]),
+                [0.85, 0.1, 0.1, 1.0] if i == 0 else [0.3, 0.3, 0.3, 1.0])
+        for i in (1, 2):  # RIGHT_FRONT-LEFT_REAR and RIGHT_REAR-LEFT_FRONT as bars
+            add(p.GEOM_BOX, 0.0, [arm, 0.012, 0.01], 0.0, [0.0] * 3,
+                p.getQuaternionFromEuler([0.0, 0.0, ROTOR_AZIMUTHS_RAD[i]]),
+                [0.3, 0.3, 0.3, 1.0])
         for i, az in enumerate(ROTOR_AZIMUTHS_RAD):
-            c, s = math.cos(az), math.sin(az)
-            types.append(p.GEOM_BOX)
-            radii.append(0.0)
-            halves.append([0.5 * af.arm_length, 0.012, 0.01])
-            lengths.append(0.0)
-            poss.append([0.5 * af.arm_length * c, 0.5 * af.arm_length * s, 0.0])
-            orns.append(list(p.getQuaternionFromEuler([0.0, 0.0, az])))
-            colours.append([0.85, 0.1, 0.1, 1.0] if i == 0 else [0.3, 0.3, 0.3, 1.0])
-            types.append(p.GEOM_CYLINDER)
-            radii.append(0.12)
-            halves.append([0.0, 0.0, 0.0])
-            lengths.append(0.005)
-            poss.append([af.arm_length * c, af.arm_length * s, 0.03])
-            orns.append([0.0, 0.0, 0.0, 1.0])
-            colours.append([0.2, 0.4, 0.9, 0.5] if ROTOR_SPIN[i] > 0 else [0.9, 0.8, 0.2, 0.5])
+            add(p.GEOM_CYLINDER, 0.12, [0.0] * 3, 0.005,
+                [arm * math.cos(az), arm * math.sin(az), 0.03], level,
+                [0.2, 0.4, 0.9, 0.5] if ROTOR_SPIN[i] > 0 else [0.9, 0.8, 0.2, 0.5])
+        for fx, fy, fz in feet:  # landing-gear legs down to the feet
+            add(p.GEOM_CYLINDER, 0.008, [0.0] * 3, -fz, [fx, fy, 0.5 * fz], level,
+                [0.15, 0.15, 0.15, 1.0])
         return int(p.createVisualShapeArray(types, radii=radii, halfExtents=halves,
                                             lengths=lengths, visualFramePositions=poss,
                                             visualFrameOrientations=orns, rgbaColors=colours,
@@ -399,15 +470,7 @@ class Simulation:
         st, ct = math.sin(angle), math.cos(angle)
         direction = (st * math.cos(azimuth), st * math.sin(azimuth), -ct)
         if self._rigid:
-            # Joint rotation taking the body's -z (the rest direction) to ``direction``,
-            # expressed relative to the vehicle body.
-            axis = (math.sin(azimuth), -math.cos(azimuth), 0.0)
-            swing_w = p.getQuaternionFromAxisAngle(axis, angle, physicsClientId=cid)
-            _, inv_q = p.invertTransform([0, 0, 0], self._q, physicsClientId=cid)
-            _, q_joint = p.multiplyTransforms([0, 0, 0], inv_q, [0, 0, 0], swing_w,
-                                              physicsClientId=cid)
-            p.resetJointStateMultiDof(self._veh, 0, targetValue=list(q_joint),
-                                      targetVelocity=[0.0, 0.0, 0.0], physicsClientId=cid)
+            self._set_rod(self._q, angle, azimuth)
         else:
             r = _rotation(*self._q)
             a = pl.attach_point
@@ -682,7 +745,7 @@ class Simulation:
             length = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
             swing = math.acos(max(-1.0, min(1.0, -d[2] / length))) if length > 0 else 0.0
             if self._elastic:
-                tension = self._tension if self.steps else pl.mass * self.scene.gravity
+                tension = self._tension if self.steps else self._tension0
                 slack = tension <= 0.0
             else:
                 tension = self._rigid_tension(d, length)
@@ -690,16 +753,28 @@ class Simulation:
         state = VehicleState(  # positional: NamedTuple keywords cost twice as much
             self.time, self._p, self._v, self._q, _euler_truth(self._snapshot()), w_body,
             tuple(self._omega), self._wind.current, pp, pv, length, tension, slack, swing,
-            self.fault)
+            self.fault, self._on_ground())
         self._state_cache = (self.steps, state)
         return state
+
+    def _on_ground(self) -> bool:
+        """The vehicle (disc or gear) touches the ground plane, from the last step's
+        contacts (at t = 0: whether it started on the ground)."""
+        if self._ground < 0:
+            return False
+        if self.steps == 0:
+            return self.scene.starts_on_ground
+        if self._p[2] >= self.scene.airframe.radius + 0.3:  # too high to touch, no query
+            return False
+        return any(c[3] == -1 for c in p.getContactPoints(self._veh, self._ground,
+                                                          physicsClientId=self._client))
 
     def _rigid_tension(self, d: Vec3, length: float) -> float:
         """Rod force on the payload from its momentum balance over the last step:
         F_rod = m (a - g) - F_drag; tension is its component pulling toward the vehicle."""
         pl, g = self.scene.payload, self.scene.gravity
         if self.steps == 0:
-            return pl.mass * g
+            return self._tension0
         v, v0, dt = self._pv, self._pv_prev, self.dt
         f = self._pay_force
         rod = (pl.mass * (v[0] - v0[0]) / dt - f[0],

@@ -14,3 +14,5 @@ drag_quadratic: [0.03, 0.03, 0.06]  # N/(m/s)^2, body axes (frame form drag)
 drag_angular: [0.002, 0.002, 0.003]  # N m/(rad/s)
 radius: 0.40                  # m, collision disc: arm + propeller radius
 height: 0.10                  # m, collision disc thickness
+gear_height: 0.20             # m, hub (centre of mass) to the ground when resting on the gear
+gear_radius: 0.15             # m, landing-gear feet from the hub axis

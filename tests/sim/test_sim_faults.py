@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import pytest
 from hexafz.sim import Obstacle, Scene, Simulation
 from simhelp import open_field, with_payload
 
@@ -35,7 +36,9 @@ def test_gentle_landing_is_not_a_crash(default_scene: Scene) -> None:
         _run(sim, [u] * 6, 5.0)
         st = sim.state()
         assert sim.fault is None
-        assert st.position[2] < scene.airframe.height  # resting on the ground
+        # resting on its landing gear: hub at the rest height, touching the ground
+        assert st.position[2] == pytest.approx(scene.airframe.rest_height, abs=2e-3)
+        assert st.on_ground
         assert abs(st.velocity[2]) < 1e-2
 
 
