@@ -758,16 +758,18 @@ class Simulation:
         return state
 
     def _on_ground(self) -> bool:
-        """The vehicle (disc or gear) touches the ground plane, from the last step's
-        contacts (at t = 0: whether it started on the ground)."""
+        """The vehicle (disc or gear) touches the ground plane: a contact point of the
+        last step closer than 1 mm (PyBullet also lists points within its few-centimetre
+        contact margin). At t = 0: whether it started on the ground."""
         if self._ground < 0:
             return False
         if self.steps == 0:
             return self.scene.starts_on_ground
         if self._p[2] >= self.scene.airframe.radius + 0.3:  # too high to touch, no query
             return False
-        return any(c[3] == -1 for c in p.getContactPoints(self._veh, self._ground,
-                                                          physicsClientId=self._client))
+        return any(c[3] == -1 and c[8] < 1e-3
+                   for c in p.getContactPoints(self._veh, self._ground,
+                                               physicsClientId=self._client))
 
     def _rigid_tension(self, d: Vec3, length: float) -> float:
         """Rod force on the payload from its momentum balance over the last step:

@@ -30,6 +30,7 @@ def test_shipped_files_load() -> None:
     assert af.mass == 2.1 and af.arm_length == 0.275 and af.inertia == (0.025, 0.025, 0.047)
     assert af.thrust_constant == 1.11e-5 and af.torque_ratio == 0.0145
     assert (af.omega_min, af.omega_max, af.motor_time_constant) == (95.0, 950.0, 0.03)
+    assert (af.gear_height, af.gear_radius, af.rest_height) == (0.20, 0.15, 0.20)
     assert scene.payload.model == "rigid" and scene.payload.mass == 0.3
     assert len(scene.world.obstacles) == 10
     assert {o.type for o in scene.world.obstacles} == {"tree", "box"}
@@ -118,6 +119,25 @@ def test_unknown_vehicle_name(tmp_path: Path) -> None:
 def test_payload_too_heavy_to_hover(tmp_path: Path) -> None:
     err = _error(tmp_path, "payload:\n  model: rigid\n  mass: 5.0\n")
     assert (err.key, err.line) == ("payload.mass", 3) and "cannot hover" in err.message
+
+
+def test_landing_gear_keys(tmp_path: Path) -> None:
+    err = _error(tmp_path, "vehicle:\n  height: 0.1\n  gear_height: 0.04\n")
+    assert (err.key, err.line) == ("vehicle.gear_height", 3)
+    assert "must exceed half the disc height (0.05)" in err.message
+    err = _error(tmp_path, "vehicle:\n  radius: 0.4\n  gear_radius: 0.5\n")
+    assert (err.key, err.line) == ("vehicle.gear_radius", 3)
+    assert "must be < radius (0.4)" in err.message
+
+
+def test_rigid_payload_on_the_ground(tmp_path: Path) -> None:
+    err = _error(tmp_path, "start:\n  position: [0, 0, 0]\npayload: {model: rigid}\n")
+    assert (err.key, err.line) == ("start.position", 2)
+    assert err.message == ("a rigid payload cannot start on the ground: its rod cannot lie "
+                           "slack (start at z >= 1.13 or use payload.model: elastic)")
+    scene = load_scene(_write(tmp_path, "start:\n  position: [0, 0, 0]\n"
+                                        "payload: {model: elastic}\n"))
+    assert scene.starts_on_ground
 
 
 def test_start_outside_bounds(tmp_path: Path) -> None:
