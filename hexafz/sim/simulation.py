@@ -20,8 +20,12 @@ Frames and signs (the flight controller relies on these; tests check each one):
 * Rotor command u in [0, 1] (clipped) is a fraction of maximum thrust; see airframe.py
   for the motor model. ``hover_command()`` balances vehicle plus payload weight.
 
-The rotors start spinning at the hover speed (so a vehicle released at hover command
-holds altitude from t = 0). PyBullet's default linear/angular damping is zeroed on every
+``VehicleState.position`` is the hub (body origin = centre of mass). A start height at or
+below ``airframe.rest_height`` means on the ground: the vehicle rests on its landing gear
+with the hub at ``rest_height``, rotors idle, an elastic payload lying slack on the ground
+below the attach point (a rigid rod must hang clear: ``Scene.start_problem``). Otherwise the
+rotors start at the hover speed (so a vehicle released at hover command holds altitude from
+t = 0), the payload hanging at rest, or lying on the ground if it would not clear it. PyBullet's default linear/angular damping is zeroed on every
 body; damping comes only from the explicit drag model (body-axis linear + quadratic drag on
 the air-relative velocity, angular drag, and sphere drag on the payload).
 
