@@ -25,9 +25,11 @@ below ``airframe.rest_height`` means on the ground: the vehicle rests on its lan
 with the hub at ``rest_height``, rotors idle, an elastic payload lying slack on the ground
 below the attach point (a rigid rod must hang clear: ``Scene.start_problem``). Otherwise the
 rotors start at the hover speed (so a vehicle released at hover command holds altitude from
-t = 0), the payload hanging at rest, or lying on the ground if it would not clear it. PyBullet's default linear/angular damping is zeroed on every
-body; damping comes only from the explicit drag model (body-axis linear + quadratic drag on
-the air-relative velocity, angular drag, and sphere drag on the payload).
+t = 0), the payload hanging at rest, or lying on the ground if it would not clear it.
+
+PyBullet's default linear/angular damping is zeroed on every body; damping comes only
+from the explicit drag model (body-axis linear + quadratic drag on the air-relative
+velocity, angular drag, and sphere drag on the payload).
 
 Faults end the run as data: ``step`` returns a :class:`Fault` (also ``sim.fault``) and
 later steps do no physics. Ground contact faster than ``limits.crash_speed`` (vertical),
