@@ -120,6 +120,9 @@ def load_mission(path: str | Path) -> Mission:
     wind = _wind(root.section("wind"), scene.wind)
     scene = replace(scene, payload=payload, wind=wind, start_position=(start[0], start[1],
                     start[2]), start_yaw=start_yaw)
+    problem = scene.start_problem()
+    if problem is not None:
+        raise root.error("start", problem)
     if scene.hover_command() >= 0.9:
         raise root.error("payload", f"the vehicle cannot fly this payload: hover needs "
                          f"{scene.hover_command():.0%} of maximum thrust")

@@ -23,9 +23,9 @@ from hexafz.flight.controller import CONTROLLERS, ControlConfig, FlightControlle
 from hexafz.flight.fuzzy import FlightControllers, load_flight_controllers
 from hexafz.flight.metrics import WaypointMetrics, rule_statistics, swing_settle_time
 from hexafz.flight.mission import Mission
-from hexafz.flight.telemetry import TelemetryWriter
+from hexafz.flight.telemetry import ATTITUDE_SIGNALS, OUTPUT_SIGNALS, SIGNALS, TelemetryWriter
 from hexafz.model import Semantics
-from hexafz.sim import ROTOR_AZIMUTHS_RAD, ROTOR_NAMES, ROTOR_REACTION, Simulation
+from hexafz.sim import ROTOR_AZIMUTHS_RAD, ROTOR_REACTION, Simulation, VehicleState
 
 #: "arrived": inside the tolerance for ARRIVAL_HOLD_S and then slower than ARRIVAL_SPEED (m/s);
 #: only then is the next target sent, as the chapter asks of its operator
@@ -125,9 +125,9 @@ def fly(mission: Mission, options: FlyOptions,
             ticks_per_outer=k_outer,
             priority=mission.priority,
             gravity=scene.gravity,
-            ground_z=scene.airframe.height / 2.0,
+            ground_z=scene.airframe.rest_height,
         )
-        fc = FlightController(fcs.lookups, config, scene.start_position, scene.start_yaw)
+        fc = FlightController(fcs.lookups, config, scene.initial_position, scene.start_yaw)
         fc.record = {name: [] for name in CONTROLLERS}
         panel = _Panel() if options.interactive else None
         realtime = options.gui or options.interactive
@@ -269,32 +269,29 @@ def _unit(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple
 
 
 def _row(telemetry: TelemetryWriter, sim: Simulation, fc: FlightController, index: int,
-         commands: list[float], st: object | None = None) -> None:
+         commands: list[float], st: VehicleState | None = None) -> None:
     state = st if st is not None else sim.state()
     s = fc.s
-    row: dict[str, float | str] = {k: v for k, v in s.items()}
-    row.update({
-        "time": sim.time, "waypoint": float(index + 1), "phase": fc.phase,
-        "gpsX": fc.pos[0], "gpsY": fc.pos[1], "gpsZ": fc.pos[2],
-        "gpsX_setpoint": fc.target[0], "gpsY_setpoint": fc.target[1],
-        "gpsZ_setpoint": fc.target[2],
-        "viewX_setpoint": fc.view[0] if fc.view else math.nan,
-        "viewY_setpoint": fc.view[1] if fc.view else math.nan,
-    })
-    for name, u in zip(ROTOR_NAMES, commands, strict=True):
-        row[f"rotor_{name}"] = u
-    x = getattr(state, "position", None)
-    if x is not None:
-        row["x"], row["y"], row["z"] = x
-        row["vx"], row["vy"], row["vz"] = state.velocity  # type: ignore[attr-defined]
-        row["roll"], row["pitch"], row["yaw"] = state.euler  # type: ignore[attr-defined]
-        pp = state.payload_position  # type: ignore[attr-defined]
-        if pp is not None:
-            row["payload_x"], row["payload_y"], row["payload_z"] = pp
-            row["swing_deg"] = math.degrees(state.swing_angle)  # type: ignore[attr-defined]
-            row["cable_tension"] = state.cable_tension  # type: ignore[attr-defined]
-            row["cable_slack"] = float(bool(state.cable_slack))  # type: ignore[attr-defined]
-        row["wind_x"], row["wind_y"] = state.wind[0], state.wind[1]  # type: ignore[attr-defined]
+    nan = math.nan
+    view = fc.view
+    pos, tgt = fc.pos, fc.target
+    row: list[float | str] = [sim.time, float(index + 1), fc.phase, pos[0], pos[1], pos[2]]
+    row += [s[k] for k in SIGNALS]
+    row += [tgt[0], tgt[1], tgt[2], view[0] if view else nan, view[1] if view else nan]
+    row += [s[k] for k in ATTITUDE_SIGNALS]
+    row += state.euler
+    row += [s[k] for k in OUTPUT_SIGNALS]
+    row += commands
+    row += state.position
+    row += state.velocity
+    pp = state.payload_position
+    if pp is not None and state.swing_angle is not None:
+        row += pp
+        row += [math.degrees(state.swing_angle), float(state.cable_tension or 0.0),
+                float(bool(state.cable_slack))]
+    else:
+        row += [nan] * 6
+    row += [state.wind[0], state.wind[1]]
     telemetry.write(row)
 
 

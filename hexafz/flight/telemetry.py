@@ -28,22 +28,35 @@ COLUMNS: tuple[str, ...] = (
 )
 
 
+#: the controller signals (FlightController.s) among the columns, in column order
+SIGNALS: tuple[str, ...] = (
+    "gpsX_error", "gpsY_error", "gpsZ_error",
+    "drift_angle", "uav_goal_angle", "uav_goal_dist", "speed_uavZ", "speed_goal")
+ATTITUDE_SIGNALS: tuple[str, ...] = ("roll_setpoint", "pitch_setpoint", "yaw_setpoint")
+OUTPUT_SIGNALS: tuple[str, ...] = ("yaw_error", "Othrottle", "Oroll", "Opitch", "Oyaw",
+                                   "Opitch_nav", "Ocross_nav")
+
+
 class TelemetryWriter:
+    """Rows are written in ``COLUMNS`` order; ``phase`` is the one text column."""
+
     def __init__(self, path: Path) -> None:
         self.path = path
         self._file: TextIO = path.open("w", newline="", encoding="utf-8")
         self._writer = csv.writer(self._file)
         self._writer.writerow(COLUMNS)
-        self.rows: list[tuple[float, ...]] = []  # numeric copy for metrics and plots
+        self.rows: list[list[float]] = []  # numeric copy (phase as NaN) for metrics and plots
+        self._phase = COLUMNS.index("phase")
         self._since_flush = 0
 
-    def write(self, row: dict[str, float | str]) -> None:
-        values = [row.get(c, math.nan) for c in COLUMNS]
-        self._writer.writerow(
-            f"{v:.6g}" if isinstance(v, float) else v for v in values
-        )
-        self.rows.append(tuple(float(v) if not isinstance(v, str) else math.nan
-                               for v in values))
+    def write(self, values: list[float | str]) -> None:
+        if len(values) != len(COLUMNS):
+            raise ValueError(f"telemetry row of {len(values)} values, {len(COLUMNS)} columns")
+        self._writer.writerow([f"{v:.6g}" if type(v) is float else v for v in values])
+        numeric: list[float] = values  # type: ignore[assignment]
+        numeric = numeric.copy()
+        numeric[self._phase] = math.nan
+        self.rows.append(numeric)
         self._since_flush += 1
         if self._since_flush >= 50:
             self._file.flush()

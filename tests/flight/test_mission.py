@@ -46,6 +46,8 @@ BAD = [
      "priority: 'fastest' is not one of sequential, simultaneous"),
     ("name: t\nwaypoints:\n  - position: [0, 0, 1]\n  bad: [\n", None, "YAML"),
     ("- just\n- a list\n", 1, "expected a mapping at top level"),
+    ("name: t\nstart: [0, 0, 0]\npayload: {mass: 0.3, model: rigid}\nwaypoints:\n"
+     "  - position: [0, 0, 1]\n", 2, "start: a rigid payload"),
 ]
 
 
