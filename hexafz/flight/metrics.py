@@ -27,7 +27,7 @@ class WaypointMetrics:
     departed_s: float | None = None  # mission time the next leg started moving horizontally
     final_error_m: float | None = None  # distance to the target at arrival (or at the end)
     overshoot_m: float = 0.0  # furthest past the target along the approach direction
-    max_swing_deg: float = 0.0  # largest cable angle from vertical during the leg
+    max_swing_deg: float = 0.0  # largest cable angle from vertical during the leg, taut
     swing_settle_s: float | None = None  # arrival -> swing stays below SWING_SETTLED_DEG
 
 

@@ -60,10 +60,16 @@ def flight_plots(out: Path, telemetry: TelemetryWriter, mission: Mission) -> lis
     axes[0].plot(t, z, label="altitude z")
     axes[0].plot(t, np.asarray(col("gpsZ_setpoint")), "--", label="setpoint")
     axes[0].set_ylabel("z (m)")
-    axes[1].plot(t, np.degrees(np.asarray(col("yaw"))), label="yaw")
-    axes[1].plot(t, np.degrees(np.asarray(col("yaw_setpoint"))), "--", label="setpoint")
-    axes[1].set_ylabel("heading (deg)")
-    axes[2].plot(t, np.asarray(col("swing_deg")), label="swing")
+    # unwrapped, so a turn through +-180 degrees reads as the turn it is
+    yaw = np.unwrap(np.asarray(col("yaw")))
+    yaw_sp = np.asarray(col("yaw_setpoint"))
+    yaw_sp = yaw + (yaw_sp - yaw + np.pi) % (2 * np.pi) - np.pi
+    axes[1].plot(t, np.degrees(yaw), label="yaw")
+    axes[1].plot(t, np.degrees(yaw_sp), "--", label="setpoint")
+    axes[1].set_ylabel("heading (deg, unwrapped)")
+    swing = np.asarray(col("swing_deg"))
+    swing = np.where(np.asarray(col("cable_slack")) == 1.0, np.nan, swing)  # on the ground
+    axes[2].plot(t, swing, label="swing (taut cable)")
     axes[2].axhline(5.0, color="0.6", lw=0.8, ls=":")
     axes[2].set_ylabel("swing (deg)")
     axes[2].set_xlabel("time (s)")

@@ -210,7 +210,8 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
         speed = math.hypot(*st.velocity)
         swing = math.degrees(st.swing_angle) if st.swing_angle is not None else 0.0
         if m is not None:
-            m.max_swing_deg = max(m.max_swing_deg, swing)
+            if not st.cable_slack:  # a slack tether (payload on the ground) does not swing
+                m.max_swing_deg = max(m.max_swing_deg, swing)
             past = sum((st.position[i] - wp.position[i]) * approach[i] for i in range(3))
             if m.time_to_reach_s is not None:  # past the target once first reached
                 m.overshoot_m = max(m.overshoot_m, past)
@@ -311,7 +312,9 @@ def _finish(out: Path, result: FlightResult, telemetry: TelemetryWriter, mission
             end = m.departed_s if m.departed_s is not None else result.sim_time_s
             settle_windows.append((m, m.arrived_s, end))
     times = telemetry.column("time")
-    swings = telemetry.column("swing_deg")
+    # a slack tether (the payload on the ground) does not swing, whatever its angle
+    swings = [0.0 if slack == 1.0 else sw for sw, slack in
+              zip(telemetry.column("swing_deg"), telemetry.column("cable_slack"), strict=True)]
     for m, start, end in settle_windows:
         m.swing_settle_s = swing_settle_time(times, swings, start, end)
     files = ["telemetry.csv", "summary.json"]
