@@ -15,6 +15,7 @@ import time as wallclock
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 import numpy.typing as npt
@@ -46,6 +47,7 @@ class FlyOptions:
     seed: int | None = None
     quiet: bool = False
     interactive: bool = False
+    panel_input: TextIO | None = None  # where --interactive reads its commands (stdin)
     plots: bool = True
     status: Callable[[str], None] | None = None
 
@@ -67,14 +69,15 @@ class FlightResult:
 class _Panel:
     """The chapter's command panel on stdin: ``s x y z`` target, ``y x y`` view, ``q`` quit."""
 
-    def __init__(self) -> None:
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
         self.commands: queue.Queue[tuple[str, tuple[float, ...]]] = queue.Queue()
         self.thread = threading.Thread(target=self._read, daemon=True)
         self.thread.start()
 
     def _read(self) -> None:
         print("panel: 's x y z' new target, 'y x y' new heading point, 'q' quit", file=sys.stderr)
-        for line in sys.stdin:
+        for line in self.stream:
             parts = line.split()
             if not parts:
                 continue
@@ -129,7 +132,7 @@ def fly(mission: Mission, options: FlyOptions,
         )
         fc = FlightController(fcs.lookups, config, scene.initial_position, scene.start_yaw)
         fc.record = {name: [] for name in CONTROLLERS}
-        panel = _Panel() if options.interactive else None
+        panel = _Panel(options.panel_input or sys.stdin) if options.interactive else None
         realtime = options.gui or options.interactive
         _fly_loop(mission, options, sim, fc, telemetry, metrics, result, steps, k_outer,
                   panel, realtime, frames)

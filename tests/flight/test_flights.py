@@ -142,3 +142,33 @@ def test_same_seed_same_flight(tmp_path: Path, project_controllers: FlightContro
     assert (tmp_path / "a" / "telemetry.csv").read_bytes() == (
         tmp_path / "b" / "telemetry.csv").read_bytes()
     assert a["waypoints"] == b["waypoints"]
+
+
+def test_interactive_panel_sets_target_and_view(tmp_path: Path,
+                                                project_controllers: FlightControllers) -> None:
+    import os
+    import threading
+    import time
+
+    read_fd, write_fd = os.pipe()
+    panel_in = os.fdopen(read_fd, "r", encoding="utf-8")
+    panel_out = os.fdopen(write_fd, "w", encoding="utf-8")
+
+    def operator() -> None:  # the chapter's panel: a new target, a heading point, quit
+        panel_out.write("s 1.5 -1 2.5\ny 10 -1\n")
+        panel_out.flush()
+        time.sleep(1.0)
+        panel_out.write("q\n")
+        panel_out.close()
+
+    thread = threading.Thread(target=operator)
+    thread.start()
+    mission = load_mission(MISSIONS / "smoke.yaml")
+    s = _fly(mission, tmp_path, project_controllers, interactive=True, panel_input=panel_in)
+    thread.join()
+    assert "panel" in str(s["reason"])
+    with (tmp_path / "telemetry.csv").open(encoding="utf-8") as fh:
+        last = list(csv.DictReader(fh))[-1]
+    assert (float(last["gpsX_setpoint"]), float(last["gpsY_setpoint"]),
+            float(last["gpsZ_setpoint"])) == (1.5, -1.0, 2.5)
+    assert (float(last["viewX_setpoint"]), float(last["viewY_setpoint"])) == (10.0, -1.0)
