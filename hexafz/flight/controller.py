@@ -64,6 +64,8 @@ class ControlConfig:
     rotor_reactions: tuple[int, ...]
     attitude_dt: float  # s between ticks
     ticks_per_outer: int  # ticks between runs of hnav and the manoeuvre logic
+    ticks_per_altitude: int = 1  # ticks between runs of stabZ (its output is held between)
+    ticks_per_yaw: int = 1  # ticks between runs of stab_yaw
     priority: str = "sequential"
     gravity: float = 9.80665
     max_tilt: float = 0.3  # rad: saturation of the tilt setpoint
@@ -162,9 +164,10 @@ class FlightController:
             yaw_rate = wrap(yaw - prev[2]) / dt
         self._prev_euler = (roll, pitch, yaw)
 
-        if self.ticks % cfg.ticks_per_outer == 0:
+        tick = self.ticks
+        if tick % cfg.ticks_per_outer == 0:
             self._outer(yaw)
-        self.ticks += 1
+        self.ticks = tick + 1
 
         # altitude; a landing aims below the ground so that stabZ keeps descending (at the
         # sink rate its speed terms allow) until touchdown, where the motors go idle
@@ -185,27 +188,33 @@ class FlightController:
                     and abs(vz) < cfg.touchdown_speed):
                 self.landed = True
         z_err = z_sp - self.pos[2]
-        throttle = self.stabZ(z_err, vz)
+        rec = self.record
+        if tick % cfg.ticks_per_altitude == 0:
+            s["Othrottle"] = self.stabZ(z_err, vz)
+            if rec is not None:
+                rec["stabZ"].append((z_err, vz))
+        throttle = s["Othrottle"]
         # attitude
         roll_err = roll - s["roll_setpoint"]
         pitch_err = pitch - s["pitch_setpoint"]
         o_roll = self.stabX(roll_err, roll_rate)
         o_pitch = self.stabY(pitch_err, pitch_rate)
         yaw_err = wrap(yaw - self.yaw_setpoint)
-        o_yaw = self.yaw_flc(yaw_err, yaw_rate)
-        rec = self.record
+        if tick % cfg.ticks_per_yaw == 0:
+            s["Oyaw"] = self.yaw_flc(yaw_err, yaw_rate)
+            if rec is not None:
+                rec["stab_yaw"].append((yaw_err, yaw_rate))
+        o_yaw = s["Oyaw"]
         if rec is not None:
-            rec["stabZ"].append((z_err, vz))
             rec["stabX"].append((roll_err, roll_rate))
             rec["stabY"].append((pitch_err, pitch_rate))
-            rec["stab_yaw"].append((yaw_err, yaw_rate))
 
         s["uavZ_error"] = s["gpsZ_error"] = z_err
         s["speed_uavZ"] = vz
         s["roll_error"], s["roll_rate"] = roll_err, roll_rate
         s["pitch_error"], s["pitch_rate"] = pitch_err, pitch_rate
         s["yaw_error"], s["yaw_rate"] = yaw_err, yaw_rate
-        s["Othrottle"], s["Oroll"], s["Opitch"], s["Oyaw"] = throttle, o_roll, o_pitch, o_yaw
+        s["Oroll"], s["Opitch"] = o_roll, o_pitch
 
         out = self.commands
         if self.landed:

@@ -11,7 +11,9 @@ Schema (every key but ``waypoints`` optional; units SI, angles in degrees only w
                                                    # (compass: 0 north, 90 east); gust std
     priority: sequential                # sequential (chapter Fig. 7) | simultaneous
     semantics: standard                 # standard | legacy (the original library's)
-    rates: {outer: 10, attitude: 60}    # Hz; physics rate / attitude rate must be whole
+    rates: {outer: 10, attitude: 60}    # Hz: hnav; stabX/stabY (the tick); optional
+                                        # altitude (stabZ) and yaw, default the tick rate;
+                                        # each must divide the tick, the tick the physics
     seed: 1
     max_time: 600                       # s of simulated time for the whole mission
     waypoints:
@@ -57,13 +59,18 @@ class Waypoint:
 @dataclass(frozen=True)
 class Rates:
     outer: float = 10.0  # hnav and the manoeuvre logic (the chapter's 10 Hz loop)
-    attitude: float = 60.0  # stabX, stabY, stabZ, yaw
+    attitude: float = 60.0  # stabX and stabY: the control tick
+    altitude: float = 60.0  # stabZ
+    yaw: float = 60.0  # stab_yaw
 
     def steps_per_tick(self, physics_rate: float) -> int:
         return round(physics_rate / self.attitude)
 
     def ticks_per_outer(self) -> int:
         return round(self.attitude / self.outer)
+
+    def ticks_per(self, rate: float) -> int:
+        return round(self.attitude / rate)
 
 
 @dataclass(frozen=True)
@@ -130,18 +137,23 @@ def load_mission(path: str | Path) -> Mission:
     priority = root.choice("priority", PRIORITIES, "sequential")
     semantics = root.choice("semantics", SEMANTICS, "standard")
     rates_sec = root.section("rates")
+    positive = {"minimum": 0.0, "exclusive_minimum": True}
+    attitude = rates_sec.number("attitude", Rates.attitude, **positive)
     rates = Rates(
-        outer=rates_sec.number("outer", Rates.outer, minimum=0.0, exclusive_minimum=True),
-        attitude=rates_sec.number("attitude", Rates.attitude, minimum=0.0,
-                                  exclusive_minimum=True),
+        outer=rates_sec.number("outer", Rates.outer, **positive),
+        attitude=attitude,
+        altitude=rates_sec.number("altitude", attitude, **positive),
+        yaw=rates_sec.number("yaw", attitude, **positive),
     )
     rates_sec.done()
     if not _whole(scene.physics_rate / rates.attitude):
         raise rates_sec.error("attitude", f"{rates.attitude:g} Hz does not divide the physics "
                               f"rate {scene.physics_rate:g} Hz")
-    if not _whole(rates.attitude / rates.outer):
-        raise rates_sec.error("outer", f"{rates.outer:g} Hz does not divide the attitude rate "
-                              f"{rates.attitude:g} Hz")
+    for key in ("outer", "altitude", "yaw"):
+        rate = getattr(rates, key)
+        if rate > rates.attitude or not _whole(rates.attitude / rate):
+            raise rates_sec.error(key, f"{rate:g} Hz does not divide the attitude rate "
+                                  f"{rates.attitude:g} Hz (the control tick)")
     seed = root.integer("seed", 0, minimum=0)
     max_time = root.number("max_time", 600.0, minimum=0.0, exclusive_minimum=True)
 

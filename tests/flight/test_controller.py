@@ -152,3 +152,24 @@ def test_wrap() -> None:
     assert wrap(3 * math.pi / 2) == pytest.approx(-math.pi / 2)
     assert wrap(-3 * math.pi / 2) == pytest.approx(math.pi / 2)
     assert wrap(0.3) == pytest.approx(0.3)
+
+
+def test_each_controller_runs_at_its_own_rate() -> None:
+    calls = dict.fromkeys(("stabX", "stabZ", "stab_yaw", "hnav"), 0)
+
+    def counting(name: str, value: float):
+        def lookup(_a: float, _b: float) -> float:
+            calls[name] += 1
+            return value
+        return lookup
+
+    table = {"stabX": counting("stabX", 0.0), "stabY": zero, "stabZ": counting("stabZ", 0.1),
+             "stab_yaw": counting("stab_yaw", 0.0), "hnav": counting("hnav", 0.0)}
+    cfg = ControlConfig(HOVER, tuple(ROTOR_AZIMUTHS_RAD), tuple(ROTOR_REACTION), 1 / 60, 6,
+                        ticks_per_altitude=2, ticks_per_yaw=3, priority="simultaneous")
+    fc = FlightController(table, cfg, (0.0, 0.0, 5.0), 0.0)
+    for k in range(60):
+        out = fc.tick(k / 60, (0.0, 0.0, 5.0), LEVEL, AT_REST)
+        # between its runs stabZ's output is held: the collective never falls back to hover
+        assert out[0] == pytest.approx(HOVER * 1.1)
+    assert calls == {"stabX": 60, "stabZ": 30, "stab_yaw": 20, "hnav": 2 * 10}
