@@ -137,14 +137,12 @@ def load_mission(path: str | Path) -> Mission:
     priority = root.choice("priority", PRIORITIES, "sequential")
     semantics = root.choice("semantics", SEMANTICS, "standard")
     rates_sec = root.section("rates")
-    positive = {"minimum": 0.0, "exclusive_minimum": True}
-    attitude = rates_sec.number("attitude", Rates.attitude, **positive)
-    rates = Rates(
-        outer=rates_sec.number("outer", Rates.outer, **positive),
-        attitude=attitude,
-        altitude=rates_sec.number("altitude", attitude, **positive),
-        yaw=rates_sec.number("yaw", attitude, **positive),
-    )
+    def rate(key: str, default: float) -> float:
+        return rates_sec.number(key, default, minimum=0.0, exclusive_minimum=True)
+
+    attitude = rate("attitude", Rates.attitude)
+    rates = Rates(outer=rate("outer", Rates.outer), attitude=attitude,
+                  altitude=rate("altitude", attitude), yaw=rate("yaw", attitude))
     rates_sec.done()
     if not _whole(scene.physics_rate / rates.attitude):
         raise rates_sec.error("attitude", f"{rates.attitude:g} Hz does not divide the physics "
