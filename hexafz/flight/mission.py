@@ -148,9 +148,9 @@ def load_mission(path: str | Path) -> Mission:
         raise rates_sec.error("attitude", f"{rates.attitude:g} Hz does not divide the physics "
                               f"rate {scene.physics_rate:g} Hz")
     for key in ("outer", "altitude", "yaw"):
-        rate = getattr(rates, key)
-        if rate > rates.attitude or not _whole(rates.attitude / rate):
-            raise rates_sec.error(key, f"{rate:g} Hz does not divide the attitude rate "
+        hz = getattr(rates, key)
+        if hz > rates.attitude or not _whole(rates.attitude / hz):
+            raise rates_sec.error(key, f"{hz:g} Hz does not divide the attitude rate "
                                   f"{rates.attitude:g} Hz (the control tick)")
     seed = root.integer("seed", 0, minimum=0)
     max_time = root.number("max_time", 600.0, minimum=0.0, exclusive_minimum=True)
