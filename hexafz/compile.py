@@ -1,26 +1,43 @@
 """Model -> lookup tables, with an error report measured against the exact engine.
 
 The grid of each input holds the universe's ends and every breakpoint of the input's sets that
-lies inside it (the surface's kinks in that direction lie there), and is then refined by
-bisecting the cells where the table misses the exact engine the most, measured at cell
-midpoints, until the requested resolution (nodes per axis) is reached or the requested
-tolerance holds. With neither, the tolerance is ``DEFAULT_REL_TOL`` of each output's range.
+lies inside it (the surface's kinks in that direction lie there). It is then refined, round by
+round, by bisecting intervals where the table misses the exact engine, until the requested
+resolution (nodes per axis) is reached or the requested tolerance holds (with neither, the
+tolerance is ``DEFAULT_REL_TOL`` of each output's range, within ``MAX_TOTAL_NODES`` nodes).
+
+Where to bisect. Every round samples the exact surface at the midpoint of every cell edge and
+at every cell's centre. An edge midpoint's error comes from interpolating along that edge's
+input only, so it blames that input; what the centre misses beyond the edges (a kink running
+across the cell, as ``min`` of two inputs' degrees draws) blames every input. Intervals are
+bisected worst first, and a surface steep in one input refines only that input, which matters
+on a tensor grid where a node costs a whole row of the other inputs.
 
 Discontinuities. Where the surface jumps across a breakpoint (a vertical edge a == b or
 c == d; with the legacy strict edges; or where the last firing rule stops, e.g. at the legacy
 far-away end points where the output falls back to its default) no table can follow both sides.
 The compiler detects every jump at a breakpoint, puts a twin node ``JUMP_WIDTH`` (relative)
 beside it, so the table is exact on both sides up to that sliver, and reports each jump
-(input, position, size) separately. The slivers are excluded from the error figures, which are
-measured at the midpoint of every other cell plus ``random_per_cell`` uniform random points in
-each; the report says how many points it used.
+(input, position, size) separately. The slivers are excluded from the error figures.
+
+Singular points. Near a node where no rule fires (see ``WEAK_ACTIVATION``) the output is a
+ratio of vanishing activations; where several vanish together (a corner of the universe in
+the original stab_yaw and hnav files) its limit depends on the direction of approach, the
+surface is self-similar about that point and bisection would chase it forever. Cells touching
+such nodes are bisected only down to a coarser floor. Nothing is excluded from the figures:
+their error is counted, and the report lists the places as ``unresolved``.
+
+The error figures are measured at every sample point of the last round (cell centres and edge
+midpoints), ``random_per_cell`` uniform random points in every cell and a dense lattice in the
+``DENSE_CELLS`` worst cells; the report says how many points it used and where the maximum is,
+with the exact and table values there.
 """
 
 from __future__ import annotations
 
 import hashlib
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -28,23 +45,34 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from hexafz.infer import evaluate
+from hexafz.infer import evaluate, rule_strengths
 from hexafz.model import Controller, Semantics
 from hexafz.tables import CompiledController
 
 FloatArray = npt.NDArray[np.float64]
 
 #: default maximum error, as a fraction of each output's range
-DEFAULT_REL_TOL = 0.002
-#: tolerance mode stops refining at this many table nodes in all (per axis: its d-th root)
-MAX_TOTAL_NODES = 1 << 14
-#: cells are not bisected below (narrowest breakpoint gap) / this
-MIN_SPLIT_FRACTION = 256.0
+DEFAULT_REL_TOL = 0.004
+#: tolerance mode stops refining at this many table nodes in all (the product of the axes)
+MAX_TOTAL_NODES = 1 << 16
+#: cells are not bisected below (narrowest breakpoint gap of the axis) / this
+MIN_SPLIT_FRACTION = 4096.0
 #: width of the sliver that carries a jump, relative to max(1, |position|)
 JUMP_WIDTH = 1e-9
+#: tolerance mode refines intervals whose sampled error exceeds this fraction of the tolerance
+#: (the report samples more points than the refinement does)
+REFINE_MARGIN = 0.8
+#: a node where no rule fires above this (relative to the largest rule weight) is weak: near
+#: it the output is a ratio of vanishing activations, which where several vanish together
+#: (e.g. a corner of the universe) depends on the direction of approach and no table can
+#: follow. Cells touching a weak node are bisected only down to (narrowest breakpoint gap) /
+#: ``WEAK_SPLIT_FRACTION``; their error stays in the figures and is listed as ``unresolved``.
+WEAK_ACTIVATION = 1e-2
+WEAK_SPLIT_FRACTION = 64.0
+#: the report also samples a dense lattice in this many of the worst cells
+DENSE_CELLS = 64
 #: cap on the points of one exact evaluation during refinement (bounds memory and time)
 _MAX_POINTS = 2_000_000
-_DEBUG = False
 
 
 @dataclass(frozen=True)
@@ -72,6 +100,14 @@ class Jump:
 
 
 @dataclass(frozen=True)
+class Unresolved:
+    """Where cells at the minimum width still miss the tolerance (the surface is singular)."""
+
+    where: tuple[float, ...]
+    relative: float  # the largest error there, as a fraction of the output's range
+
+
+@dataclass(frozen=True)
 class ErrorReport:
     outputs: tuple[OutputError, ...]
     samples: int
@@ -80,6 +116,8 @@ class ErrorReport:
     jumps: tuple[Jump, ...] = ()
     #: the box the table covers, per input (the universe unless compiled with bounds)
     domain: tuple[tuple[float, float], ...] = ()
+    #: tolerance mode: places refinement could not fix (see ``format_text``)
+    unresolved: tuple[Unresolved, ...] = ()
 
     @property
     def max_abs(self) -> float:
@@ -97,6 +135,7 @@ class ErrorReport:
             "method": self.method,
             "jumps": [asdict(j) for j in self.jumps],
             "domain": [list(d) for d in self.domain],
+            "unresolved": [asdict(u) for u in self.unresolved],
         }
 
     def format_text(self, input_names: tuple[str, ...] = ()) -> str:
@@ -113,6 +152,12 @@ class ErrorReport:
         for j in self.jumps:
             lines.append(f"jump in {j.input} at {j.at:.9g}: {j.size:.3g} (carried by a "
                          f"{j.width:.1e} sliver, not counted above)")
+        names = input_names or tuple(f"x{k}" for k in range(len(self.grid)))
+        for u in self.unresolved:
+            at = ", ".join(f"{n}={v:.6g}" for n, v in zip(names, u.where, strict=False))
+            lines.append(f"unresolved near {at}: {100 * u.relative:.3g} % of range (counted "
+                         f"above) where refinement stops: no rule fires there, or the cells are "
+                         f"at the minimum width")
         return "\n".join(lines)
 
 
@@ -154,6 +199,16 @@ def _exact(controller: Controller, pts: FloatArray, semantics: Semantics) -> Flo
     return out
 
 
+def _max_strength(controller: Controller, pts: FloatArray, semantics: Semantics) -> FloatArray:
+    """(N, 1): the strongest rule's firing strength (weight applied) at each point."""
+    out = np.zeros((pts.shape[0], 1))
+    if controller.rules:
+        for s in range(0, pts.shape[0], _MAX_POINTS):
+            out[s : s + _MAX_POINTS, 0] = rule_strengths(
+                controller, pts[s : s + _MAX_POINTS], semantics).max(axis=1)
+    return out
+
+
 def _interp(axes: list[FloatArray], table: FloatArray, pts: FloatArray) -> FloatArray:
     """Multilinear interpolation (reference implementation, used while compiling)."""
     d = len(axes)
@@ -174,6 +229,201 @@ def _interp(axes: list[FloatArray], table: FloatArray, pts: FloatArray) -> Float
         out += w[:, None] * table[tuple(sel)]
     return out
 
+
+def _sliver_mask(g: FloatArray) -> npt.NDArray[np.bool_]:
+    """The intervals of axis ``g`` that are jump slivers."""
+    ref = JUMP_WIDTH * np.maximum(1.0, np.abs(g[:-1])) * 1.5
+    return np.asarray(np.diff(g) <= ref)
+
+
+def _zero_slivers(cells: FloatArray, masks: list[npt.NDArray[np.bool_]]) -> FloatArray:
+    out = cells.copy()
+    for k, m in enumerate(masks):
+        if m.any():
+            sel: list[Any] = [slice(None)] * cells.ndim
+            sel[k] = m
+            out[tuple(sel)] = 0.0
+    return out
+
+
+def _pair(a: FloatArray, k: int) -> tuple[FloatArray, FloatArray]:
+    """The array without its last / first entry along axis ``k``."""
+    n = a.shape[k]
+    return a.take(np.arange(n - 1), axis=k), a.take(np.arange(1, n), axis=k)
+
+
+def _to_cells(a: npt.NDArray[Any], skip: int) -> npt.NDArray[Any]:
+    """Max over the two neighbours along every axis but ``skip``: edge values -> cell values."""
+    for j in range(a.ndim):
+        if j != skip:
+            lo, hi = _pair(a, j)
+            a = np.maximum(lo, hi)
+    return a
+
+
+class _GridValues:
+    """Exact values on tensor grids, reusing every value computed on earlier grids."""
+
+    def __init__(self, fn: Callable[[FloatArray], FloatArray], n_out: int) -> None:
+        self.fn = fn
+        self.n_out = n_out
+        self.store: dict[object, tuple[list[FloatArray], FloatArray]] = {}
+        self.evaluated = 0
+
+    def get(self, key: object, coords: list[FloatArray]) -> FloatArray:
+        shape = tuple(c.size for c in coords)
+        out = np.empty((*shape, self.n_out))
+        todo = np.ones(shape, dtype=bool)
+        for old, vals in self.store.values():
+            sel_new, sel_old = [], []
+            for c, o in zip(coords, old, strict=True):
+                _, i_new, i_old = np.intersect1d(c, o, assume_unique=True, return_indices=True)
+                sel_new.append(i_new)
+                sel_old.append(i_old)
+            if all(i.size for i in sel_new):
+                out[np.ix_(*sel_new)] = vals[np.ix_(*sel_old)]
+                todo[np.ix_(*sel_new)] = False
+        if todo.any():
+            pts = _grid_points(coords).reshape(*shape, len(coords))[todo]
+            out[todo] = self.fn(pts)
+            self.evaluated += pts.shape[0]
+        self.store[key] = ([c.copy() for c in coords], out)
+        return out
+
+
+@dataclass
+class _Samples:
+    """The exact surface at the nodes (the table), at the midpoint of every cell edge and at
+    every cell's centre, and the table's errors there (absolute, per output)."""
+
+    axes: list[FloatArray]
+    scale: FloatArray
+    nodes: FloatArray
+    edge_err: list[FloatArray]  # axis k: shape of the nodes with n_k - 1 along k
+    centre_err: FloatArray | None  # cells; None for one input (the edges are the centres)
+
+    def _rel(self, a: FloatArray) -> FloatArray:
+        return np.asarray(np.nan_to_num(a / self.scale).max(axis=-1))
+
+    def edge_cells(self) -> list[FloatArray]:
+        return [_to_cells(self._rel(e), k) for k, e in enumerate(self.edge_err)]
+
+    def cell_error(self) -> FloatArray:
+        """The largest sampled relative error on each cell (its centre or an edge midpoint)."""
+        out = np.maximum.reduce(self.edge_cells())
+        if self.centre_err is not None:
+            out = np.maximum(out, self._rel(self.centre_err))
+        return np.asarray(out)
+
+    def axis_scores(self, cell_err: FloatArray,
+                    blocked: list[npt.NDArray[np.bool_]]) -> list[FloatArray]:
+        """Per axis and interval: the worst error of the cells that bisecting it would fix.
+
+        An edge midpoint's error comes from interpolating along that edge only, so it blames
+        one axis; the part of the centre's error the edges do not explain (a kink running
+        across the cell) blames every axis. A cell is charged to the axes with at least half
+        of its largest blame: a surface steep in one input refines that input only. A cell is
+        never charged to an axis where it is ``blocked``.
+        """
+        edges = self.edge_cells()
+        if self.centre_err is not None:
+            rest = np.maximum(self._rel(self.centre_err) - np.add.reduce(edges), 0.0)
+        else:
+            rest = np.zeros_like(cell_err)
+        blame = [e + rest for e in edges]
+        top = np.maximum.reduce(blame)
+        out = []
+        for k, b in enumerate(blame):
+            charged = np.where((b >= 0.5 * top) & (b > 0) & ~blocked[k], cell_err, 0.0)
+            other = tuple(j for j in range(cell_err.ndim) if j != k)
+            out.append(np.asarray(charged.max(axis=other) if other else charged))
+        return out
+
+    def points_and_errors(
+        self, masks: list[npt.NDArray[np.bool_]]
+    ) -> tuple[list[FloatArray], list[FloatArray]]:
+        """Every sample point outside the jump slivers, with its absolute errors."""
+        mids = [0.5 * (g[1:] + g[:-1]) for g in self.axes]
+        pts, errs = [], []
+        for k, e in enumerate(self.edge_err):
+            coords = [mids[k] if j == k else g for j, g in enumerate(self.axes)]
+            keep = np.ones(e.shape[:-1], dtype=bool)
+            sel: list[Any] = [slice(None)] * len(self.axes)
+            sel[k] = masks[k]
+            keep[tuple(sel)] = False
+            pts.append(_grid_points(coords)[keep.ravel()])
+            errs.append(e.reshape(-1, e.shape[-1])[keep.ravel()])
+        if self.centre_err is not None:
+            keep = _zero_slivers(np.ones(self.centre_err.shape[:-1]), masks) > 0
+            pts.append(_grid_points(mids)[keep.ravel()])
+            errs.append(self.centre_err.reshape(-1, self.centre_err.shape[-1])[keep.ravel()])
+        return pts, errs
+
+
+def _sample_errors(axes: list[FloatArray], values: _GridValues, scale: FloatArray) -> _Samples:
+    table = values.get("nodes", axes)
+    mids = [0.5 * (g[1:] + g[:-1]) for g in axes]
+    edge_err = []
+    for k in range(len(axes)):
+        exact = values.get(("edge", k), [mids[k] if j == k else g for j, g in enumerate(axes)])
+        lo, hi = _pair(table, k)
+        edge_err.append(np.abs(exact - 0.5 * (lo + hi)))
+    centre_err = None
+    if len(axes) > 1:
+        exact = values.get("centre", mids)
+        avg = table
+        for k in range(len(axes)):
+            lo, hi = _pair(avg, k)
+            avg = 0.5 * (lo + hi)
+        centre_err = np.abs(exact - avg)
+    return _Samples(axes, scale, table, edge_err, centre_err)
+
+
+def _outer(parts: list[Any], op: Any = np.logical_and) -> Any:
+    """Per-axis factors combined by ``op`` into an array shaped like the cells."""
+    out = parts[0]
+    for q in parts[1:]:
+        out = op.outer(out, q)
+    return np.asarray(out)
+
+
+def _cell_points(axes: list[FloatArray], cells: npt.NDArray[np.intp],
+                 frac: FloatArray) -> FloatArray:
+    """Points at fractions ``frac`` (N, d) of the flat-indexed ``cells`` (N,)."""
+    idx = np.unravel_index(cells, tuple(g.size - 1 for g in axes))
+    lo = np.stack([g[i] for g, i in zip(axes, idx, strict=True)], axis=1)
+    hi = np.stack([g[i + 1] for g, i in zip(axes, idx, strict=True)], axis=1)
+    return np.asarray(lo + (hi - lo) * frac)
+
+
+def _cells_of(axes: list[FloatArray], pts: FloatArray) -> npt.NDArray[np.intp]:
+    """Flat index of the cell holding each point."""
+    idx = [np.clip(np.searchsorted(g, pts[:, k], side="right") - 1, 0, g.size - 2)
+           for k, g in enumerate(axes)]
+    return np.asarray(np.ravel_multi_index(tuple(idx), tuple(g.size - 1 for g in axes)))
+
+
+def _unresolved(axes: list[FloatArray], stuck: npt.NDArray[np.bool_], pts: FloatArray,
+                rel: FloatArray, tol_rel: float, limit: int = 8) -> tuple[Unresolved, ...]:
+    """The worst point of each stuck cell (self-similar, or at the minimum width) that misses the
+    tolerance; cells that touch one another count once."""
+    bad = np.nonzero(rel > tol_rel)[0]
+    if not bad.size:
+        return ()
+    cells = _cells_of(axes, pts[bad])
+    ok = stuck.ravel()[cells]
+    bad, cells = bad[ok], cells[ok]
+    found: list[tuple[float, tuple[float, ...], tuple[int, ...]]] = []
+    shape = tuple(g.size - 1 for g in axes)
+    for i, c in sorted(zip(bad.tolist(), cells.tolist(), strict=True), key=lambda t: -rel[t[0]]):
+        idx = tuple(int(v) for v in np.unravel_index(c, shape))
+        near = [f for f in found if max(abs(a - b) for a, b in zip(idx, f[2], strict=True)) <= 8]
+        if near:
+            continue
+        found.append((float(rel[i]), tuple(float(v) for v in pts[i]), idx))
+        if len(found) >= limit:
+            break
+    return tuple(Unresolved(w, r) for r, w, _ in found)
 
 def compile_controller(
     controller: Controller,
@@ -250,117 +500,98 @@ def compile_controller(
                 jumps.append(Jump(controller.inputs[k].name, float(p), dlt, size))
     axes = [np.array(sorted(set(axes_l[k]) | set(twins[k]))) for k in range(len(axes_l))]
 
-    def sliver_mask(g: FloatArray) -> npt.NDArray[np.bool_]:
-        w = np.diff(g)
-        ref = JUMP_WIDTH * np.maximum(1.0, np.abs(g[:-1])) * 1.5
-        return np.asarray(w <= ref)
-
-    # --- refinement ---------------------------------------------------------------------
-    cap = max(2, int(MAX_TOTAL_NODES ** (1.0 / len(axes))))
-    nodes_cache: tuple[list[FloatArray], FloatArray] | None = None
-    mids_cache: tuple[list[FloatArray], FloatArray] | None = None
-
-    def grid_values(
-        coords: list[FloatArray], cache: tuple[list[FloatArray], FloatArray] | None
-    ) -> FloatArray:
-        """Exact values on the tensor grid ``coords``, reusing the cached grid's values."""
-        shape = tuple(c.size for c in coords)
-        out = np.empty((*shape, n_out))
-        todo = np.ones(shape, dtype=bool)
-        if cache is not None:
-            old, vals = cache
-            sel_new, sel_old = [], []
-            for c, o in zip(coords, old, strict=True):
-                _, i_new, i_old = np.intersect1d(c, o, assume_unique=True, return_indices=True)
-                sel_new.append(i_new)
-                sel_old.append(i_old)
-            out[np.ix_(*sel_new)] = vals[np.ix_(*sel_old)]
-            todo[np.ix_(*sel_new)] = False
-        if todo.any():
-            pts = _grid_points(coords).reshape(*shape, len(coords))[todo]
-            out[todo] = _exact(controller, pts, semantics)
-        return out
-
-    # never bisect below a fraction of the narrowest breakpoint gap: near a universe edge where
-    # every set vanishes the surface has a 0/0 corner that bisection would chase forever
-    min_width = []
+    gaps, floor = [], []
     for g in axes:
         w = np.diff(g)
         w = w[w > 1e-6 * (g[-1] - g[0])]
-        min_width.append(float(w.min()) / MIN_SPLIT_FRACTION if w.size else 0.0)
-    target = resolution
+        gaps.append(float(w.min()) if w.size else 0.0)
+        floor.append(gaps[-1] / MIN_SPLIT_FRACTION)
+    tol_rel = float((tol_abs / scale).min())
+    threshold = REFINE_MARGIN * tol_rel if resolution is None else 1e-12
+    values = _GridValues(lambda p: _exact(controller, p, semantics), n_out)
+    top_weight = max((r.weight for r in controller.rules), default=1.0) or 1.0
+    firing = _GridValues(lambda p: _max_strength(controller, p, semantics) / top_weight, 1)
     while True:
-        table = grid_values(axes, nodes_cache)
-        nodes_cache = ([g.copy() for g in axes], table)
-        mids = [0.5 * (g[1:] + g[:-1]) for g in axes]
-        exact_mid = grid_values(mids, mids_cache)
-        mids_cache = (mids, exact_mid)
-        err = np.abs(exact_mid.reshape(-1, n_out) - _interp(axes, table, _grid_points(mids)))
-        cells_shape = tuple(g.size - 1 for g in axes)
-        rel = np.nan_to_num((err / scale).max(axis=1)).reshape(cells_shape)
-        masks = [sliver_mask(g) for g in axes]
-        for k, m in enumerate(masks):
-            if m.any():
-                sel: list[Any] = [slice(None)] * len(axes)
-                sel[k] = np.nonzero(m)[0]
-                rel[tuple(sel)] = 0.0
-        changed = False
+        s = _sample_errors(axes, values, scale)
+        masks = [_sliver_mask(g) for g in axes]
+        cell_err = _zero_slivers(s.cell_error(), masks)
+        weak = _to_cells(firing.get("nodes", axes)[..., 0] < WEAK_ACTIVATION, -1)
+        blocked = [weak & _outer([np.diff(h) < 2.0 * gap / WEAK_SPLIT_FRACTION if j == k
+                                  else np.ones(h.size - 1, dtype=bool)
+                                  for j, (h, gap) in enumerate(zip(axes, gaps, strict=True))])
+                   for k in range(len(axes))]
+        scores = s.axis_scores(cell_err, blocked)
+        candidates: list[tuple[float, int, int]] = []
         for k, g in enumerate(axes):
-            other = tuple(j for j in range(len(axes)) if j != k)
-            slab = rel.max(axis=other) if other else rel
-            slab = np.where(masks[k] | (np.diff(g) < 2.0 * min_width[k]), 0.0, slab)
-            if target is not None:
-                room = target - g.size
-                if room <= 0:
+            slab = np.where(masks[k] | (np.diff(g) < 2.0 * floor[k]), 0.0, scores[k])
+            if resolution is not None:
+                room = resolution - g.size
+                if room <= 0 or not slab.max() > 1e-12:
                     continue
-                # the worst intervals first: bisecting where the error is largest is what lowers
-                # the maximum (corners of legacy pseudo-shoulders need many halvings)
-                order = np.argsort(-slab)
-                pick = order[: min(room, max(1, g.size // 2))]
-                pick = pick[(slab[pick] > 1e-12) & (slab[pick] >= 0.5 * slab.max())]
+                # the worst intervals first, at most doubling the axis per round: bisecting where
+                # the error is largest is what lowers the maximum
+                order = np.argsort(-slab)[: min(room, max(1, g.size // 2))]
+                order = order[(slab[order] > 1e-12) & (slab[order] >= 0.5 * slab.max())]
             else:
-                tol_rel = float((tol_abs / scale).min())
-                room = cap - g.size
-                if room <= 0:
+                order = np.nonzero(slab > threshold)[0]
+                order = order[np.argsort(-slab[order])][: max(1, g.size // 2)]
+            candidates.extend((float(slab[i]), k, int(i)) for i in order)
+        # worst first over all axes; tolerance mode stops at the node budget (a new node on
+        # axis k costs one node per point of the other axes' grid)
+        candidates.sort(key=lambda c: -c[0])
+        sizes = [g.size for g in axes]
+        picks: list[list[int]] = [[] for _ in axes]
+        for _, k, i in candidates:
+            if resolution is None:
+                trial = sizes.copy()
+                trial[k] += 1
+                if math.prod(trial) > MAX_TOTAL_NODES:
                     continue
-                cand = np.nonzero((slab > tol_rel * 0.8) & (slab >= 0.5 * slab.max()))[0]
-                pick = cand[np.argsort(-slab[cand])][: min(room, max(1, g.size // 2))]
-            if pick.size:
-                new = 0.5 * (g[pick] + g[pick + 1])
-                axes[k] = np.unique(np.concatenate([g, new]))
-                changed = True
-        if _DEBUG:
-            print("round", [g.size for g in axes], float(rel.max()))
-        if not changed:
+            sizes[k] += 1
+            picks[k].append(i)
+        if not any(picks):
             break
-    axes, table = nodes_cache
+        for k, pk in enumerate(picks):
+            if pk:
+                g = axes[k]
+                idx = np.array(pk)
+                axes[k] = np.unique(np.concatenate([g, 0.5 * (g[idx] + g[idx + 1])]))
 
     # --- the report -----------------------------------------------------------------------
+    table = s.nodes
     rng = np.random.default_rng(seed)
-    mids_pts = _grid_points([0.5 * (g[1:] + g[:-1]) for g in axes])
-    assert mids_cache is not None
-    mid_err = np.abs(mids_cache[1].reshape(-1, n_out) - _interp(axes, table, mids_pts))
-    keep = np.ones(mids_pts.shape[0], dtype=bool)
-    cell_idx = []
-    for k, g in enumerate(axes):
-        ci = np.clip(np.searchsorted(g, mids_pts[:, k]) - 1, 0, g.size - 2)
-        cell_idx.append(ci)
-        keep &= ~sliver_mask(g)[ci]
-    pts_all = [mids_pts[keep]]
-    err_all = [mid_err[keep]]
+    masks = [_sliver_mask(g) for g in axes]
+    pts_all, err_all = s.points_and_errors(masks)
+    d = len(axes)
+    cell_shape = tuple(g.size - 1 for g in axes)
+    n_cells = math.prod(cell_shape)
+    keep_cells = np.ones(cell_shape, dtype=bool)
+    for k, m in enumerate(masks):
+        sel: list[Any] = [slice(None)] * d
+        sel[k] = m
+        keep_cells[tuple(sel)] = False
+    flat = np.flatnonzero(keep_cells.ravel())
+    # random points in every cell, then a dense lattice in the worst cells: within a cell the
+    # error of a smooth surface peaks near the centre, but a kink crossing the cell can move it
+    lattice = np.linspace(0.0, 1.0, {1: 33, 2: 9, 3: 5}.get(d, 3))[1:-1]
+    sub = _grid_points([lattice] * d)
     for _ in range(random_per_cell):
-        cell_lo = np.stack([axes[k][cell_idx[k][keep]] for k in range(len(axes))], axis=1)
-        cell_hi = np.stack([axes[k][cell_idx[k][keep] + 1] for k in range(len(axes))], axis=1)
-        rp = cell_lo + (cell_hi - cell_lo) * rng.random(cell_lo.shape)
-        re = np.abs(_exact(controller, rp, semantics) - _interp(axes, table, rp))
+        rp = _cell_points(axes, flat, rng.random((flat.size, d)))
         pts_all.append(rp)
-        err_all.append(re)
+        err_all.append(np.abs(_exact(controller, rp, semantics) - _interp(axes, table, rp)))
     pts = np.concatenate(pts_all)
-    errs = np.concatenate(err_all)
+    errs = np.nan_to_num(np.concatenate(err_all))
+    worst_cells = _cells_of(axes, pts[np.argsort(-(errs / scale).max(axis=1))])
+    worst_cells = worst_cells[np.sort(np.unique(worst_cells, return_index=True)[1])][:DENSE_CELLS]
+    if worst_cells.size and sub.size:
+        lp = _cell_points(axes, np.repeat(worst_cells, sub.shape[0]),
+                          np.tile(sub, (worst_cells.size, 1)))
+        pts = np.concatenate([pts, lp])
+        errs = np.concatenate([errs, np.nan_to_num(
+            np.abs(_exact(controller, lp, semantics) - _interp(axes, table, lp)))])
     outs = []
     for o in range(n_out):
         e = errs[:, o]
-        e = np.where(np.isnan(e), 0.0, e)
         i = int(np.argmax(e)) if e.size else 0
         where = tuple(float(v) for v in pts[i]) if e.size else ()
         exact = float(_exact(controller, pts[i : i + 1], semantics)[0, o]) if e.size else 0.0
@@ -369,10 +600,15 @@ def compile_controller(
             controller.outputs[o].name, float(e.max()) if e.size else 0.0,
             float(np.sqrt(np.mean(e * e))) if e.size else 0.0, where, exact, tab,
             float(ranges[o])))
+    stuck = _outer([np.diff(g) < 2.0 * f for g, f in zip(axes, floor, strict=True)], np.logical_or)
+    stuck |= np.logical_or.reduce(blocked)
+    unresolved = _unresolved(axes, stuck, pts, (errs / scale).max(axis=1),
+                             tol_rel if resolution is None else math.inf)
     report = ErrorReport(
         tuple(outs), int(pts.shape[0]), tuple(g.size for g in axes),
-        f"every cell's midpoint plus {random_per_cell} random point(s) per cell", tuple(jumps),
-        tuple((float(g[0]), float(g[-1])) for g in axes))
+        f"every cell's centre and edge midpoints, {random_per_cell} random point(s) per cell "
+        f"and a {len(lattice)}^{d} lattice in the {min(DENSE_CELLS, n_cells)} worst cells",
+        tuple(jumps), tuple((float(g[0]), float(g[-1])) for g in axes), unresolved)
     cc = CompiledController(
         tuple(axes), table,
         tuple(v.name for v in controller.inputs), tuple(v.name for v in controller.outputs),

@@ -55,20 +55,29 @@ class _Locator:
         m1 = self._L1
         self.scale1 = m1 / (hi - lo)
         edges = lo + np.arange(m1 + 1) * ((hi - lo) / m1)
-        count = np.searchsorted(g, edges[1:], "left") - np.searchsorted(g, edges[:-1], "right")
-        offs = np.zeros(m1, dtype=np.intp)
+        first = np.searchsorted(g, edges[:-1], "right")
+        count = np.searchsorted(g, edges[1:], "left") - first
         nsub = np.ones(m1, dtype=np.intp)
         gaps = np.diff(g)
-        for i in np.nonzero(count > 1)[0]:
-            inside = g[(g > edges[i]) & (g < edges[i + 1])]
-            pts = np.concatenate([[edges[i]], inside, [edges[i + 1]]])
-            d = np.diff(pts)
-            d = d[d > 1e-6 * (edges[i + 1] - edges[i])]  # ignore sliver twins
-            need = (edges[i + 1] - edges[i]) / d.min() if d.size else 1.0
-            nsub[i] = int(min(self._L2, max(1, math.ceil(2.0 * need))))
+        busy = np.nonzero(count > 1)[0]
+        if busy.size:
+            # the narrowest gap between the bin's edges and its inner nodes, sliver twins
+            # (gaps below 1e-6 of the bin) ignored
+            width = (hi - lo) / m1
+            need = np.ones(busy.size)
+            for n_i, i in enumerate(busy):
+                pts = np.concatenate([[edges[i]], g[first[i] : first[i] + count[i]],
+                                      [edges[i + 1]]])
+                d = np.diff(pts)
+                d = d[d > 1e-6 * width]
+                if d.size:
+                    need[n_i] = width / d.min()
+            nsub[busy] = np.minimum(self._L2, np.maximum(1, np.ceil(2.0 * need))).astype(np.intp)
+        offs = np.zeros(m1, dtype=np.intp)
         offs[1:] = np.cumsum(nsub)[:-1]
-        starts = np.concatenate([edges[i] + np.arange(nsub[i]) * ((edges[i + 1] - edges[i]) / nsub[i])
-                                 for i in range(m1)])
+        owner = np.repeat(np.arange(m1), nsub)
+        within = np.arange(owner.size) - offs[owner]
+        starts = edges[owner] + within * ((edges[owner + 1] - edges[owner]) / nsub[owner])
         ends = np.append(starts[1:], hi)
         self.lut = np.clip(np.searchsorted(g, starts, "right") - 1, 0, self.last).astype(np.intp)
         self.offs = offs
@@ -135,7 +144,7 @@ class CompiledController:
         # per output, a flat copy for the batch gathers
         self._flat = [np.ascontiguousarray(self.values[..., o]).ravel() for o in range(self.n_outputs)]
         # scalar path: plain Python lists (bisect and float arithmetic beat numpy for one point)
-        self._glists = [g.tolist() for g in self.grids]
+        self._glists: list[list[float]] = [g.tolist() for g in self.grids]
         self._flists = [f.tolist() for f in self._flat]
         self._corners = list(product((0, 1), repeat=d))
         if d == 2 and self.n_outputs == 1:
@@ -153,32 +162,42 @@ class CompiledController:
         v11 = v[1:, 1:]
         coef = np.stack([v00, v10 - v00, v01 - v00, v11 - v10 - v01 + v00], axis=-1)
         self._coef2 = coef.reshape(-1, 4)
-        self._coef2_list = [tuple(r) for r in self._coef2.tolist()]
+        self._coef2_flat: list[float] = self._coef2.ravel().tolist()
         self._n1c = len(g1) - 1
-        self._inv0 = (1.0 / np.diff(self.grids[0])).tolist()
-        self._inv1 = (1.0 / np.diff(self.grids[1])).tolist()
+        self._inv0: list[float] = (1.0 / np.diff(self.grids[0])).tolist()
+        self._inv1: list[float] = (1.0 / np.diff(self.grids[1])).tolist()
         self._lo0, self._hi0, self._lo1, self._hi1 = g0[0], g0[-1], g1[0], g1[-1]
         self._last0, self._last1 = len(g0) - 2, len(g1) - 2
 
     def eval_scalar(self, x0: float, x1: float) -> float:
-        """The fast path of a 2-input, 1-output table (every flight controller): one float."""
+        """The fast path of a 2-input, 1-output table (every flight controller): one float.
+
+        Clamps beyond the grid; a NaN input gives NaN (it fails every comparison below).
+        """
         g0, g1 = self._glists
-        if x0 <= self._lo0:
-            i, t = 0, 0.0
+        if x0 < self._hi0:
+            if x0 > self._lo0:
+                i = bisect_right(g0, x0) - 1
+                t = (x0 - g0[i]) * self._inv0[i]
+            else:
+                i, t = 0, 0.0
         elif x0 >= self._hi0:
             i, t = self._last0, 1.0
         else:
-            i = bisect_right(g0, x0) - 1
-            t = (x0 - g0[i]) * self._inv0[i]
-        if x1 <= self._lo1:
-            j, u = 0, 0.0
+            return math.nan
+        if x1 < self._hi1:
+            if x1 > self._lo1:
+                j = bisect_right(g1, x1) - 1
+                u = (x1 - g1[j]) * self._inv1[j]
+            else:
+                j, u = 0, 0.0
         elif x1 >= self._hi1:
             j, u = self._last1, 1.0
         else:
-            j = bisect_right(g1, x1) - 1
-            u = (x1 - g1[j]) * self._inv1[j]
-        a, b, c, d = self._coef2_list[i * self._n1c + j]
-        return a + b * t + (c + d * t) * u
+            return math.nan
+        k = 4 * (i * self._n1c + j)
+        c = self._coef2_flat
+        return c[k] + c[k + 1] * t + (c[k + 2] + c[k + 3] * t) * u
 
     def eval1(self, x: Sequence[float]) -> tuple[float, ...]:
         """One point (n_inputs values, in ``input_names`` order) -> one value per output."""
