@@ -69,6 +69,8 @@ REFINE_MARGIN = 0.8
 #: ``WEAK_SPLIT_FRACTION``; their error stays in the figures and is listed as ``unresolved``.
 WEAK_ACTIVATION = 1e-2
 WEAK_SPLIT_FRACTION = 64.0
+#: tolerance mode: times the report's random and lattice points may send the refinement back
+REPORT_ROUNDS = 4
 #: the report also samples a dense lattice in this many of the worst cells
 DENSE_CELLS = 64
 #: cap on the points of one exact evaluation during refinement (bounds memory and time)
@@ -334,7 +336,9 @@ class _Samples:
         top = np.maximum.reduce(blame)
         out = []
         for k, b in enumerate(blame):
-            charged = np.where((b >= 0.5 * top) & (b > 0) & ~blocked[k], cell_err, 0.0)
+            # (a cell only the report's extra points found wrong blames every axis)
+            charged = np.where(((b >= 0.5 * top) & (b > 0) | (top == 0)) & ~blocked[k],
+                               cell_err, 0.0)
             other = tuple(j for j in range(cell_err.ndim) if j != k)
             out.append(np.asarray(charged.max(axis=other) if other else charged))
         return out
@@ -425,6 +429,93 @@ def _unresolved(axes: list[FloatArray], stuck: npt.NDArray[np.bool_], pts: Float
             break
     return tuple(Unresolved(w, r) for r, w, _ in found)
 
+def _refine(axes: list[FloatArray], values: _GridValues, firing: _GridValues,
+            scale: FloatArray, gaps: list[float], floor: list[float], threshold: float,
+            resolution: int | None, extra_pts: FloatArray,
+            extra_exact: FloatArray) -> tuple[_Samples, list[npt.NDArray[np.bool_]]]:
+    """Bisect round by round (see the module docstring); the samples of the final grid and,
+    per axis, the cells that may not be bisected along it any more."""
+    axes = list(axes)
+    while True:
+        s = _sample_errors(axes, values, scale)
+        masks = [_sliver_mask(g) for g in axes]
+        cell_err = s.cell_error()
+        if extra_pts.shape[0]:
+            rel = np.nan_to_num(np.abs(extra_exact - _interp(axes, s.nodes, extra_pts)) / scale)
+            np.maximum.at(cell_err.reshape(-1), _cells_of(axes, extra_pts), rel.max(axis=1))
+        cell_err = _zero_slivers(cell_err, masks)
+        weak = _to_cells(firing.get("nodes", axes)[..., 0] < WEAK_ACTIVATION, -1)
+        blocked = [weak & _outer([np.diff(h) < 2.0 * gap / WEAK_SPLIT_FRACTION if j == k
+                                  else np.ones(h.size - 1, dtype=bool)
+                                  for j, (h, gap) in enumerate(zip(axes, gaps, strict=True))])
+                   for k in range(len(axes))]
+        scores = s.axis_scores(cell_err, blocked)
+        candidates: list[tuple[float, int, int]] = []
+        for k, g in enumerate(axes):
+            slab = np.where(masks[k] | (np.diff(g) < 2.0 * floor[k]), 0.0, scores[k])
+            if resolution is not None:
+                room = resolution - g.size
+                if room <= 0 or not slab.max() > 1e-12:
+                    continue
+                # the worst intervals first, at most doubling the axis per round: bisecting where
+                # the error is largest is what lowers the maximum
+                order = np.argsort(-slab)[: min(room, max(1, g.size // 2))]
+                order = order[(slab[order] > 1e-12) & (slab[order] >= 0.5 * slab.max())]
+            else:
+                order = np.nonzero(slab > threshold)[0]
+                order = order[np.argsort(-slab[order])][: max(1, g.size // 2)]
+            candidates.extend((float(slab[i]), k, int(i)) for i in order)
+        # worst first over all axes; tolerance mode stops at the node budget (a new node on
+        # axis k costs one node per point of the other axes' grid)
+        candidates.sort(key=lambda c: -c[0])
+        sizes = [g.size for g in axes]
+        picks: list[list[int]] = [[] for _ in axes]
+        for _, k, i in candidates:
+            if resolution is None:
+                trial = sizes.copy()
+                trial[k] += 1
+                if math.prod(trial) > MAX_TOTAL_NODES:
+                    continue
+            sizes[k] += 1
+            picks[k].append(i)
+        if not any(picks):
+            return s, blocked
+        for k, pk in enumerate(picks):
+            if pk:
+                g = axes[k]
+                idx = np.array(pk)
+                axes[k] = np.unique(np.concatenate([g, 0.5 * (g[idx] + g[idx + 1])]))
+
+
+def _report_samples(s: _Samples, masks: list[npt.NDArray[np.bool_]], lattice: FloatArray,
+                    random_per_cell: int, rng: np.random.Generator,
+                    fn: Callable[[FloatArray], FloatArray]) -> tuple[FloatArray, FloatArray]:
+    """The points the error figures are measured at, outside the jump slivers, and the
+    absolute errors there: the refinement's last samples, random points in every cell, then a
+    dense lattice in the worst cells (inside a cell the error of a smooth surface peaks near
+    the centre, but a kink crossing the cell can move it)."""
+    axes, table = s.axes, s.nodes
+    d = len(axes)
+    pts_all, err_all = s.points_and_errors(masks)
+    keep = _zero_slivers(np.ones(tuple(g.size - 1 for g in axes)), masks) > 0
+    flat = np.flatnonzero(keep.ravel())
+    for _ in range(random_per_cell):
+        rp = _cell_points(axes, flat, rng.random((flat.size, d)))
+        pts_all.append(rp)
+        err_all.append(np.abs(fn(rp) - _interp(axes, table, rp)))
+    scale = s.scale
+    pts = np.concatenate(pts_all)
+    errs = np.nan_to_num(np.concatenate(err_all))
+    worst = _cells_of(axes, pts[np.argsort(-(errs / scale).max(axis=1))])
+    worst = worst[np.sort(np.unique(worst, return_index=True)[1])][:DENSE_CELLS]
+    sub = _grid_points([lattice] * d)
+    if worst.size and sub.size:
+        lp = _cell_points(axes, np.repeat(worst, sub.shape[0]), np.tile(sub, (worst.size, 1)))
+        pts = np.concatenate([pts, lp])
+        errs = np.concatenate([errs, np.nan_to_num(np.abs(fn(lp) - _interp(axes, table, lp)))])
+    return pts, errs
+
+
 def compile_controller(
     controller: Controller,
     semantics: Semantics = Semantics.STANDARD,
@@ -511,84 +602,33 @@ def compile_controller(
     values = _GridValues(lambda p: _exact(controller, p, semantics), n_out)
     top_weight = max((r.weight for r in controller.rules), default=1.0) or 1.0
     firing = _GridValues(lambda p: _max_strength(controller, p, semantics) / top_weight, 1)
-    while True:
-        s = _sample_errors(axes, values, scale)
-        masks = [_sliver_mask(g) for g in axes]
-        cell_err = _zero_slivers(s.cell_error(), masks)
-        weak = _to_cells(firing.get("nodes", axes)[..., 0] < WEAK_ACTIVATION, -1)
-        blocked = [weak & _outer([np.diff(h) < 2.0 * gap / WEAK_SPLIT_FRACTION if j == k
-                                  else np.ones(h.size - 1, dtype=bool)
-                                  for j, (h, gap) in enumerate(zip(axes, gaps, strict=True))])
-                   for k in range(len(axes))]
-        scores = s.axis_scores(cell_err, blocked)
-        candidates: list[tuple[float, int, int]] = []
-        for k, g in enumerate(axes):
-            slab = np.where(masks[k] | (np.diff(g) < 2.0 * floor[k]), 0.0, scores[k])
-            if resolution is not None:
-                room = resolution - g.size
-                if room <= 0 or not slab.max() > 1e-12:
-                    continue
-                # the worst intervals first, at most doubling the axis per round: bisecting where
-                # the error is largest is what lowers the maximum
-                order = np.argsort(-slab)[: min(room, max(1, g.size // 2))]
-                order = order[(slab[order] > 1e-12) & (slab[order] >= 0.5 * slab.max())]
-            else:
-                order = np.nonzero(slab > threshold)[0]
-                order = order[np.argsort(-slab[order])][: max(1, g.size // 2)]
-            candidates.extend((float(slab[i]), k, int(i)) for i in order)
-        # worst first over all axes; tolerance mode stops at the node budget (a new node on
-        # axis k costs one node per point of the other axes' grid)
-        candidates.sort(key=lambda c: -c[0])
-        sizes = [g.size for g in axes]
-        picks: list[list[int]] = [[] for _ in axes]
-        for _, k, i in candidates:
-            if resolution is None:
-                trial = sizes.copy()
-                trial[k] += 1
-                if math.prod(trial) > MAX_TOTAL_NODES:
-                    continue
-            sizes[k] += 1
-            picks[k].append(i)
-        if not any(picks):
-            break
-        for k, pk in enumerate(picks):
-            if pk:
-                g = axes[k]
-                idx = np.array(pk)
-                axes[k] = np.unique(np.concatenate([g, 0.5 * (g[idx] + g[idx + 1])]))
-
-    # --- the report -----------------------------------------------------------------------
-    table = s.nodes
     rng = np.random.default_rng(seed)
-    masks = [_sliver_mask(g) for g in axes]
-    pts_all, err_all = s.points_and_errors(masks)
     d = len(axes)
-    cell_shape = tuple(g.size - 1 for g in axes)
-    n_cells = math.prod(cell_shape)
-    keep_cells = np.ones(cell_shape, dtype=bool)
-    for k, m in enumerate(masks):
-        sel: list[Any] = [slice(None)] * d
-        sel[k] = m
-        keep_cells[tuple(sel)] = False
-    flat = np.flatnonzero(keep_cells.ravel())
-    # random points in every cell, then a dense lattice in the worst cells: within a cell the
-    # error of a smooth surface peaks near the centre, but a kink crossing the cell can move it
     lattice = np.linspace(0.0, 1.0, {1: 33, 2: 9, 3: 5}.get(d, 3))[1:-1]
-    sub = _grid_points([lattice] * d)
-    for _ in range(random_per_cell):
-        rp = _cell_points(axes, flat, rng.random((flat.size, d)))
-        pts_all.append(rp)
-        err_all.append(np.abs(_exact(controller, rp, semantics) - _interp(axes, table, rp)))
-    pts = np.concatenate(pts_all)
-    errs = np.nan_to_num(np.concatenate(err_all))
-    worst_cells = _cells_of(axes, pts[np.argsort(-(errs / scale).max(axis=1))])
-    worst_cells = worst_cells[np.sort(np.unique(worst_cells, return_index=True)[1])][:DENSE_CELLS]
-    if worst_cells.size and sub.size:
-        lp = _cell_points(axes, np.repeat(worst_cells, sub.shape[0]),
-                          np.tile(sub, (worst_cells.size, 1)))
-        pts = np.concatenate([pts, lp])
-        errs = np.concatenate([errs, np.nan_to_num(
-            np.abs(_exact(controller, lp, semantics) - _interp(axes, table, lp)))])
+    # points the report found above the tolerance: they join the refinement's samples
+    extra_pts = np.zeros((0, d))
+    extra_exact = np.zeros((0, n_out))
+    for _ in range(REPORT_ROUNDS):
+        s, blocked = _refine(axes, values, firing, scale, gaps, floor, threshold, resolution,
+                             extra_pts, extra_exact)
+        axes = s.axes
+        table = s.nodes
+        masks = [_sliver_mask(g) for g in axes]
+        pts, errs = _report_samples(s, masks, lattice, random_per_cell, rng,
+                                    lambda q: _exact(controller, q, semantics))
+        stuck = _outer([np.diff(g) < 2.0 * f for g, f in zip(axes, floor, strict=True)],
+                       np.logical_or)
+        stuck |= np.logical_or.reduce(blocked)
+        rel = (errs / scale).max(axis=1)
+        over = rel > tol_rel
+        if resolution is not None or not over.any():
+            break
+        over &= ~stuck.ravel()[_cells_of(axes, pts)]
+        if not over.any() or math.prod(g.size for g in axes) >= MAX_TOTAL_NODES:
+            break
+        extra_pts = np.concatenate([extra_pts, pts[over]])
+        extra_exact = np.concatenate([extra_exact, _exact(controller, pts[over], semantics)])
+
     outs = []
     for o in range(n_out):
         e = errs[:, o]
@@ -596,13 +636,14 @@ def compile_controller(
         where = tuple(float(v) for v in pts[i]) if e.size else ()
         exact = float(_exact(controller, pts[i : i + 1], semantics)[0, o]) if e.size else 0.0
         tab = float(_interp(axes, table, pts[i : i + 1])[0, o]) if e.size else 0.0
+        # the figure is recomputed at its location, so that max_abs == |exact - table| there
+        # exactly (the sampled value can differ from it by rounding of the interpolation)
         outs.append(OutputError(
-            controller.outputs[o].name, float(e.max()) if e.size else 0.0,
+            controller.outputs[o].name, abs(exact - tab),
             float(np.sqrt(np.mean(e * e))) if e.size else 0.0, where, exact, tab,
             float(ranges[o])))
-    stuck = _outer([np.diff(g) < 2.0 * f for g, f in zip(axes, floor, strict=True)], np.logical_or)
-    stuck |= np.logical_or.reduce(blocked)
-    unresolved = _unresolved(axes, stuck, pts, (errs / scale).max(axis=1),
+    n_cells = math.prod(g.size - 1 for g in axes)
+    unresolved = _unresolved(axes, stuck, pts, rel,
                              tol_rel if resolution is None else math.inf)
     report = ErrorReport(
         tuple(outs), int(pts.shape[0]), tuple(g.size for g in axes),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import zipfile
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -48,7 +49,8 @@ class _Locator:
         n = g.size
         self.g = g
         self.last = n - 2
-        self.gnext = np.append(g[1:-1], np.inf)  # gnext[i] = g[i+1]; never step past the end
+        # gnext[i] = g[i+1]; the NaN sentinel stops every step at the last cell (even x = inf)
+        self.gnext = np.append(g[1:-1], np.nan)
         self.inv = 1.0 / np.diff(g)
         lo, hi = float(g[0]), float(g[-1])
         self.lo = lo
@@ -89,15 +91,21 @@ class _Locator:
         self.fallback = self.steps > 8 or not bool(np.all(gaps > 0))
 
     def locate(self, x: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
-        """(cell index, fraction in [0, 1]) of every point; clamps outside the grid."""
+        """(cell index, fraction in [0, 1]) of every point; clamps outside the grid.
+
+        A NaN gets a valid index (``fmax``/``fmin`` drop NaN where ``clip`` keeps it) and a NaN
+        fraction, so its row interpolates to NaN without indexing out of bounds.
+        """
         if self.fallback:
             idx = np.clip(np.searchsorted(self.g, x, side="right") - 1, 0, self.last)
         else:
             u = (x - self.lo) * self.scale1
-            np.clip(u, 0.0, self._L1 - 1, out=u)
+            np.fmax(u, 0.0, out=u)
+            np.fmin(u, self._L1 - 1, out=u)
             b = u.astype(np.intp)
             v = (x - self.bin_lo[b]) * self.sub_scale[b]
-            np.clip(v, 0.0, self.nsub_max[b], out=v)
+            np.fmax(v, 0.0, out=v)
+            np.fmin(v, self.nsub_max[b], out=v)
             idx = self.lut[self.offs[b] + v.astype(np.intp)]
             for _ in range(self.steps):
                 idx += x >= self.gnext[idx]
@@ -317,21 +325,26 @@ class TableFormatError(ValueError):
 
 
 def load(path: str | Path) -> CompiledController:
-    """Read a table written by :meth:`CompiledController.save`."""
+    """Read a table written by :meth:`CompiledController.save`.
+
+    Anything else (not an npz, no or foreign metadata, missing arrays, inconsistent shapes)
+    raises :class:`TableFormatError` naming the file.
+    """
     try:
         with np.load(path, allow_pickle=False) as z:
             meta = json.loads(str(z["meta"]))
-            if meta.get("format") != "hexafz-table":
+            if not isinstance(meta, dict) or meta.get("format") != "hexafz-table":
                 raise TableFormatError(f"{path}: not a hexafz table")
             d = len(meta["inputs"])
             grids = tuple(np.array(z[f"grid_{k}"]) for k in range(d))
             values = np.array(z["values"])
-    except (OSError, KeyError, ValueError, json.JSONDecodeError) as exc:
-        if isinstance(exc, TableFormatError):
-            raise
+        return CompiledController(
+            grids, values, tuple(meta["inputs"]), tuple(meta["outputs"]),
+            meta.get("semantics", ""), meta.get("source_sha256", ""), meta.get("name", ""),
+            tuple(meta.get("input_units", ())), tuple(meta.get("output_units", ())),
+            meta.get("error", {}),
+        )
+    except TableFormatError:
+        raise
+    except (OSError, KeyError, TypeError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         raise TableFormatError(f"{path}: cannot read table ({exc})") from None
-    return CompiledController(
-        grids, values, tuple(meta["inputs"]), tuple(meta["outputs"]), meta.get("semantics", ""),
-        meta.get("source_sha256", ""), meta.get("name", ""), tuple(meta.get("input_units", ())),
-        tuple(meta.get("output_units", ())), meta.get("error", {}),
-    )
