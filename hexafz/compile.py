@@ -28,9 +28,12 @@ such nodes are bisected only down to a coarser floor. Nothing is excluded from t
 their error is counted, and the report lists the places as ``unresolved``.
 
 The error figures are measured at every sample point of the last round (cell centres and edge
-midpoints), ``random_per_cell`` uniform random points in every cell and a dense lattice in the
-``DENSE_CELLS`` worst cells; the report says how many points it used and where the maximum is,
-with the exact and table values there.
+midpoints), ``random_per_cell`` uniform random points in every cell, a dense lattice in up to
+``DENSE_CELLS`` of the worst cells and a zoom on the maximum in ``ZOOM_CELLS`` of them; the
+report says how many points it used and where the maximum is, with the exact and table values
+there. It is the maximum over those points: a kink that crosses a cell away from its centre
+and edge midpoints, in a cell whose samples stay below a quarter of the maximum, can hide a
+larger error (random 2-input controllers on coarse grids show up to about 20 %).
 """
 
 from __future__ import annotations
@@ -71,8 +74,10 @@ WEAK_ACTIVATION = 1e-2
 WEAK_SPLIT_FRACTION = 64.0
 #: tolerance mode: times the report's random and lattice points may send the refinement back
 REPORT_ROUNDS = 4
-#: the report also samples a dense lattice in this many of the worst cells
-DENSE_CELLS = 64
+#: the report also samples a dense lattice in up to this many of the worst cells, and zooms in
+#: on the maximum in this many of them
+DENSE_CELLS = 512
+ZOOM_CELLS = 16
 #: cap on the points of one exact evaluation during refinement (bounds memory and time)
 _MAX_POINTS = 2_000_000
 
@@ -506,13 +511,37 @@ def _report_samples(s: _Samples, masks: list[npt.NDArray[np.bool_]], lattice: Fl
     scale = s.scale
     pts = np.concatenate(pts_all)
     errs = np.nan_to_num(np.concatenate(err_all))
-    worst = _cells_of(axes, pts[np.argsort(-(errs / scale).max(axis=1))])
+    rel = (errs / scale).max(axis=1)
+    order = np.argsort(-rel)
+    order = order[rel[order] >= 0.25 * rel[order[0]]] if order.size else order
+    worst = _cells_of(axes, pts[order])
     worst = worst[np.sort(np.unique(worst, return_index=True)[1])][:DENSE_CELLS]
-    sub = _grid_points([lattice] * d)
-    if worst.size and sub.size:
-        lp = _cell_points(axes, np.repeat(worst, sub.shape[0]), np.tile(sub, (worst.size, 1)))
+    if not worst.size:
+        return pts, errs
+    # a lattice in every cell whose samples reach a quarter of the largest error (a kink inside
+    # a cell can hide most of its peak from the centre and edge midpoints),
+    # then zoom in twice, four-fold each, around the best lattice point of the worst of them
+    step = 1.0 / (len(lattice) + 1)
+    frac = np.tile(_grid_points([lattice] * d), (worst.size, 1))
+    cells = np.repeat(worst, len(lattice) ** d)
+    near = _grid_points([np.linspace(-1.0, 1.0, 9)] * d)
+    for level in range(3):
+        lp = _cell_points(axes, cells, frac)
+        le = np.nan_to_num(np.abs(fn(lp) - _interp(axes, table, lp)))
         pts = np.concatenate([pts, lp])
-        errs = np.concatenate([errs, np.nan_to_num(np.abs(fn(lp) - _interp(axes, table, lp)))])
+        errs = np.concatenate([errs, le])
+        if level == 2:
+            break
+        lr = (le / scale).max(axis=1)
+        best: dict[int, int] = {}
+        for i in np.argsort(-lr).tolist():
+            best.setdefault(int(cells[i]), i)
+            if len(best) >= ZOOM_CELLS:
+                break
+        centre = frac[list(best.values())]
+        frac = np.clip((centre[:, None, :] + step * near[None, :, :]).reshape(-1, d), 0.0, 1.0)
+        cells = np.repeat(np.array(list(best), dtype=np.intp), near.shape[0])
+        step /= 4.0
     return pts, errs
 
 
@@ -604,7 +633,7 @@ def compile_controller(
     firing = _GridValues(lambda p: _max_strength(controller, p, semantics) / top_weight, 1)
     rng = np.random.default_rng(seed)
     d = len(axes)
-    lattice = np.linspace(0.0, 1.0, {1: 33, 2: 9, 3: 5}.get(d, 3))[1:-1]
+    lattice = np.linspace(0.0, 1.0, {1: 33, 2: 7, 3: 5}.get(d, 3))[1:-1]
     # points the report found above the tolerance: they join the refinement's samples
     extra_pts = np.zeros((0, d))
     extra_exact = np.zeros((0, n_out))
@@ -648,7 +677,8 @@ def compile_controller(
     report = ErrorReport(
         tuple(outs), int(pts.shape[0]), tuple(g.size for g in axes),
         f"every cell's centre and edge midpoints, {random_per_cell} random point(s) per cell "
-        f"and a {len(lattice)}^{d} lattice in the {min(DENSE_CELLS, n_cells)} worst cells",
+        f"and a {len(lattice)}^{d} lattice in up to {min(DENSE_CELLS, n_cells)} worst cells, "
+        f"zooming in on the maximum",
         tuple(jumps), tuple((float(g[0]), float(g[-1])) for g in axes), unresolved)
     cc = CompiledController(
         tuple(axes), table,

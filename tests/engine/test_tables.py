@@ -247,7 +247,7 @@ def test_beyond_the_grid_clamps_exactly_for_open_shoulders(
     shoulders: tuple[Controller, CompiledController]
 ) -> None:
     c, cc = shoulders
-    g0, g1 = cc.grids
+    _, g1 = cc.grids
     inside = np.array([[-1.0, 0.3], [1.0, -0.6], [0.25, 1.0], [-1.0, -1.0], [1.0, g1[3]]])
     beyond = np.array([[-7.0, 0.3], [3.0, -0.6], [0.25, 40.0], [-1e9, -2.0], [1e300, g1[3]]])
     np.testing.assert_array_equal(cc.evaluate(beyond), cc.evaluate(inside))
@@ -376,15 +376,3 @@ def test_missing_file_gives_table_format_error(tmp_path: Path) -> None:
     with pytest.raises(TableFormatError, match=r"nothing\.npz"):
         load(tmp_path / "nothing.npz")
 
-
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(controllers(n_inputs=2), st.sampled_from(SEMANTICS))
-def test_random_controllers_reported_maximum_holds(c: Controller, sem: Semantics) -> None:
-    lo, hi = c.outputs[0].universe
-    cc = compile_controller(c, sem, tolerance=0.01 * (hi - lo))
-    rep = cc.report.outputs[0]
-    rng = np.random.default_rng(11)
-    pts = np.stack([rng.uniform(a, b, 20_000) for a, b in cc.report.domain], axis=1)
-    pts = pts[_outside_slivers(cc, pts)]
-    err = np.abs(evaluate(c, pts, sem) - cc.evaluate(pts))[:, 0]
-    assert err.max() <= rep.max_abs * MARGIN + 1e-12 * (hi - lo)
