@@ -1,8 +1,9 @@
 """The numeric commands: ``hexafz eval``, ``hexafz compile`` and ``hexafz surface``.
 
-Exit codes: 0 success; 1 the controller has errors (its diagnostics are printed), or the
-surface moved beyond the tolerance (``surface --compare``); 2 usage or I/O trouble (unknown
-variable, not a number, value outside the universe, unreadable baseline), always one line.
+Exit codes: 0 success; 1 the surface moved beyond the tolerance (``surface --compare``); 2 bad
+input, always one line on stderr: a missing file, a controller that does not load (the line
+names its first error and how many there are; ``hexafz check`` lists them all), an unknown
+variable, not a number, a value outside the universe, an unreadable baseline or table.
 """
 
 from __future__ import annotations
@@ -27,18 +28,21 @@ class UserError(click.ClickException):
 
 
 def _load(path: str) -> Controller:
+    from pathlib import Path
+
     from hexafz.loader import load_controller
 
+    if not Path(path).is_file():
+        raise UserError(f"{path}: no such file")
     try:
         result = load_controller(path)
     except OSError as exc:
         raise UserError(f"{path}: {exc.strerror or exc}") from None
     errors = [d for d in result.diagnostics if d.severity.value == "error"]
     if errors or result.controller is None:
-        for d in errors:
-            click.echo(str(d), err=True)
-        io = any(d.info.io for d in errors)
-        sys.exit(2 if io else 1)
+        more = f" (and {len(errors) - 1} more; see hexafz check {path})" if len(errors) > 1 else ""
+        first = str(errors[0]) if errors else f"{path}: no controller"
+        raise UserError(f"cannot load the controller: {first}{more}")
     return result.controller
 
 
@@ -74,7 +78,11 @@ def _assignments(items: tuple[str, ...], ctrl: Controller, what: str) -> dict[st
             raise UserError(f"{what}: unknown input '{name}' (inputs: {', '.join(names)}){hint}")
         if name in out:
             raise UserError(f"{what}: '{name}' given twice")
-        out[name] = _number(text.strip(), f"{what} {name}")
+        value = _number(text.strip(), f"{what} {name}")
+        lo, hi = ctrl.inputs[names.index(name)].universe
+        if not lo <= value <= hi:
+            raise UserError(f"{what}: {name}={value:g} is outside its universe [{lo:g}, {hi:g}]")
+        out[name] = value
     return out
 
 
