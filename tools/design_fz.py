@@ -130,20 +130,23 @@ def main() -> None:
           output("Oyaw", "thrust_fraction", SEVEN, [-0.1, -0.05, -0.02, 0, 0.02, 0.05, 0.1]),
           lambda e, r: clip(-(0.12 * e + 0.16 * r), -0.1, 0.1), "YAW")
 
-    # hnav: approach-speed law v_des = min(0.6 d, 2.5) m/s, tilt 0.12 rad per m/s of
-    # closing-speed error; at d = 0 it is odd in the speed, so it also brakes the cross-track
-    # velocity.
+    # hnav: approach-speed law v_des = min(0.6 d, 2.5) m/s, tilt 0.2 rad per m/s of
+    # closing-speed error, plus a position term of up to 0.05 rad within 0.3 m of the goal
+    # (it holds station against a steady wind: there is no integral action). Near the goal
+    # that is a position gain of about 0.29 rad/m against 0.2 rad/(m/s): damping ratio ~0.6.
+    # At d = 0 it is odd in the speed, so it also brakes the cross-track velocity.
     write("hnav", "hnav: goal distance and closing speed -> tilt toward the goal",
           Var("uav_goal_dist", "m", (0, 100), (
-              ("ZERO", "shoulder_left", (0.0, 0.5)),
-              ("NEAR", "triangle", (0.0, 0.5, 1.5)),
-              ("MID", "triangle", (0.5, 1.5, 4.0)),
-              ("FAR", "shoulder_right", (1.5, 4.0)),
+              ("ZERO", "shoulder_left", (0.0, 0.3)),
+              ("NEAR", "triangle", (0.0, 0.3, 1.2)),
+              ("MID", "triangle", (0.3, 1.2, 3.5)),
+              ("FAR", "shoulder_right", (1.2, 3.5)),
           )),
           ladder("speed_goal", "m/s", (-5, 5), ["NFAST", "NSLOW", "ZERO", "SLOW", "FAST", "WARP"],
                  [-1.5, -0.6, 0, 0.6, 1.5, 2.5]),
           output("Opitch_nav", "rad", SEVEN, [-0.25, -0.12, -0.05, 0, 0.05, 0.12, 0.25]),
-          lambda d, v: clip(0.12 * (min(0.6 * d, 2.5) - v), -0.25, 0.25), "HNAV")
+          lambda d, v: clip(0.2 * (min(0.6 * d, 2.5) - v) + 0.05 * min(d / 0.3, 1.0),
+                            -0.25, 0.25), "HNAV")
 
 
 if __name__ == "__main__":

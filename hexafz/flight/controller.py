@@ -76,7 +76,9 @@ class ControlConfig:
     ground_z: float = 0.0  # m: hub height of the vehicle resting on the ground
     landing_sink: float = 0.5  # m: a landing aims this far below the ground, so stabZ descends
     touchdown_speed: float = 0.3  # m/s: on the ground and slower than this is "landed"
-    land_radius: float = 0.4  # m: a sequential landing descends once this near the spot
+    land_radius: float = 0.25  # m: a sequential landing descends once this near the spot
+    land_pause_radius: float = 0.45  # m: drifting this far off the spot pauses the descent
+    decision_height: float = 1.0  # m above the ground: below it a descent is not paused
 
 
 class FlightController:
@@ -175,13 +177,17 @@ class FlightController:
         vz = self.vel[2]
         if self.landing:
             off = math.hypot(self.target[0] - self.pos[0], self.target[1] - self.pos[1])
-            # hysteresis: a descent begun inside land_radius goes on until twice as far off
-            if off < cfg.land_radius or (self.descending and off < 2.0 * cfg.land_radius):
+            # hysteresis: a descent begun inside land_radius goes on until land_pause_radius
+            # below the decision height the landing goes on whatever the drift: a pause
+            # that low only bounces on the slackening tether
+            low = self.pos[2] < cfg.ground_z + cfg.decision_height
+            if off < cfg.land_radius or (self.descending and (low or off < cfg.land_pause_radius)):
                 self.descending = self.phase == "move"
             else:
                 self.descending = False
             if cfg.priority != "sequential" or self.descending:
                 z_sp = cfg.ground_z - cfg.landing_sink
+                self.hold_z = self.pos[2]  # where to wait if the descent is interrupted
             else:
                 z_sp = self.hold_z  # sequential: over the landing spot first, then descend
             if (not self.landed and self.pos[2] < cfg.ground_z + 0.05

@@ -174,6 +174,7 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
     next_frame = 0.0
     wall0 = wallclock.perf_counter()
     approach = _unit(sim.state().position, wp.position)
+    rest_z = mission.scene.airframe.rest_height if mission.scene.world.ground else -math.inf
     while True:
         r = sim.sensors()
         commands = fc.tick(r.time, r.gps, r.euler, r.accelerometer)
@@ -211,7 +212,9 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
                 else:
                     fc.set_view((nums[0], nums[1]))
         m = metrics[index] if index < len(metrics) else None
-        dist = math.dist(st.position, fc.target)
+        # the hub cannot go below its rest height: a target on the ground is measured there
+        tgt = fc.target
+        dist = math.dist(st.position, (tgt[0], tgt[1], max(tgt[2], rest_z)))
         speed = math.hypot(*st.velocity)
         swing = math.degrees(st.swing_angle) if st.swing_angle is not None else 0.0
         if m is not None:

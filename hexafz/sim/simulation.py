@@ -72,6 +72,8 @@ ROTOR_REACTION: Final = tuple(-s for s in ROTOR_SPIN)  # sign of yaw reaction on
 Vec3 = tuple[float, float, float]
 _WORLD: Final = p.WORLD_FRAME
 _CELL: Final = 1.0  # m, grid cell of the obstacle proximity map
+#: PyBullet rolling/spinning friction of the elastic payload on the ground (it must not roll)
+PAYLOAD_ROLLING_FRICTION: Final = 0.1
 _FOOT: Final = 0.015  # m, radius of a landing-gear foot (collision sphere)
 _GEAR_AZIMUTHS: Final = tuple(math.radians(a) for a in (45.0, 135.0, 225.0, 315.0))
 
@@ -297,8 +299,11 @@ class Simulation:
                                        rgbaColor=[0.8, 0.3, 0.1, 1], physicsClientId=cid)
             self._pay = p.createMultiBody(pl.mass, pcol, pvis, list(where),
                                           physicsClientId=cid)
+            # the collision sphere stands for a bag or a box: on the ground it must not roll
+            # away in the wind, so it gets rolling and spinning friction
             p.changeDynamics(self._pay, -1, linearDamping=0.0, angularDamping=0.0,
-                             physicsClientId=cid)
+                             rollingFriction=PAYLOAD_ROLLING_FRICTION,
+                             spinningFriction=PAYLOAD_ROLLING_FRICTION, physicsClientId=cid)
             p.setCollisionFilterPair(self._veh, self._pay, -1, -1, 0, physicsClientId=cid)
         # The cable's pull at t = 0: the payload's weight when it hangs, none on the ground.
         self._tension0 = pl.mass * sc.gravity if pl.active and \
