@@ -184,3 +184,15 @@ def test_rigid_rod_must_hang_clear(default_scene: Scene) -> None:
     with Simulation(_ground_scene(default_scene, "rigid", z=lowest + 0.01)) as sim:
         st = sim.state()
         assert st.payload_position is not None and st.payload_position[2] > pl.radius
+
+
+def test_payload_on_the_ground_does_not_roll_away_in_the_wind(default_scene: Scene) -> None:
+    # wind drag on a 0.1 m sphere is far below ground friction: a bag or box stays put
+    scene = dataclasses.replace(_ground_scene(default_scene),
+                                wind=dataclasses.replace(default_scene.wind, steady=(8.0, 0, 0)))
+    with Simulation(scene) as sim:
+        start = sim.state().payload_position
+        sim.step([0.0] * 6, n_steps=round(5.0 * scene.physics_rate))
+        end = sim.state().payload_position
+    assert start is not None and end is not None
+    assert _moved(start, end) < 0.01
