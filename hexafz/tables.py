@@ -6,7 +6,7 @@ far-away end points (beyond them nothing fires and the output is its default, wh
 node's value). Everything the interpolation needs is precomputed at construction, so the scalar
 path (``eval1`` / ``eval_scalar``) does a bisection on a small Python list and a few float
 operations, and the batch path (``evaluate``) does a uniform-bin lookup per axis instead of a
-binary search (see ``_Locator``).
+binary search (see ``_Locator``). NaN inputs give NaN outputs on both paths.
 
 Saved as ``.npz``: ``grid_<k>`` arrays, ``values`` (n_1, ..., n_d, n_out) and ``meta`` (JSON:
 names, units, semantics, source hash, error report, format version).
@@ -40,10 +40,13 @@ class _Locator:
     vectorised "move right if past the next node" corrections finish; ``steps`` is the most
     nodes any sub-bin holds. Twin nodes of a jump sliver share a sub-bin, which costs one step.
     If the grid is too clustered for that (``steps`` > 8), it falls back to ``np.searchsorted``.
+    When one uniform level fine enough for every node fits in ``_SINGLE_MAX`` bins (the usual
+    case), that is used instead: a single gather and at most two steps.
     """
 
     _L1 = 4096
     _L2 = 1 << 16
+    _SINGLE_MAX = 1 << 20
 
     def __init__(self, g: FloatArray) -> None:
         n = g.size
@@ -89,6 +92,25 @@ class _Locator:
         inside_n = np.searchsorted(g, ends, "left") - np.searchsorted(g, starts, "right")
         self.steps = int(max(1, inside_n.max()))
         self.fallback = self.steps > 8 or not bool(np.all(gaps > 0))
+        self._single_level(g)
+
+    def _single_level(self, g: FloatArray) -> None:
+        """One uniform level fine enough to separate every pair of nodes (sliver twins
+        aside), when it fits in ``_SINGLE_MAX`` bins: one gather instead of five."""
+        lo, hi = float(g[0]), float(g[-1])
+        d = np.diff(g)
+        d = d[d > 1e-6 * (hi - lo) / self._L1]
+        m = math.ceil(2.0 * (hi - lo) / float(d.min())) if d.size else 1
+        self.single = m <= self._SINGLE_MAX
+        if not self.single:
+            return
+        self.m = m
+        self.scale_s = m / (hi - lo)
+        starts = lo + np.arange(m) * ((hi - lo) / m)
+        self.lut_s = np.clip(np.searchsorted(g, starts, "right") - 1, 0, self.last).astype(np.intp)
+        ends = np.append(starts[1:], hi)
+        inside = np.searchsorted(g, ends, "left") - np.searchsorted(g, starts, "right")
+        self.steps_s = int(max(1, inside.max()))
 
     def locate(self, x: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
         """(cell index, fraction in [0, 1]) of every point; clamps outside the grid.
@@ -96,7 +118,15 @@ class _Locator:
         A NaN gets a valid index (``fmax``/``fmin`` drop NaN where ``clip`` keeps it) and a NaN
         fraction, so its row interpolates to NaN without indexing out of bounds.
         """
-        if self.fallback:
+        if self.single and self.steps_s <= 2:
+            u = x - self.lo
+            u *= self.scale_s
+            np.fmax(u, 0.0, out=u)
+            np.fmin(u, self.m - 1, out=u)
+            idx = np.take(self.lut_s, u.astype(np.intp))
+            for _ in range(self.steps_s):
+                idx += x >= np.take(self.gnext, idx)
+        elif self.fallback:
             idx = np.clip(np.searchsorted(self.g, x, side="right") - 1, 0, self.last)
         else:
             u = (x - self.lo) * self.scale1
@@ -109,7 +139,8 @@ class _Locator:
             idx = self.lut[self.offs[b] + v.astype(np.intp)]
             for _ in range(self.steps):
                 idx += x >= self.gnext[idx]
-        t = (x - self.g[idx]) * self.inv[idx]
+        t = x - np.take(self.g, idx)
+        t *= np.take(self.inv, idx)
         np.clip(t, 0.0, 1.0, out=t)
         return idx, t
 
@@ -171,6 +202,7 @@ class CompiledController:
         coef = np.stack([v00, v10 - v00, v01 - v00, v11 - v10 - v01 + v00], axis=-1)
         self._coef2 = coef.reshape(-1, 4)
         self._coef2_flat: list[float] = self._coef2.ravel().tolist()
+        self._coef2_cols = tuple(np.ascontiguousarray(self._coef2[:, k]) for k in range(4))
         self._n1c = len(g1) - 1
         self._inv0: list[float] = (1.0 / np.diff(self.grids[0])).tolist()
         self._inv1: list[float] = (1.0 / np.diff(self.grids[1])).tolist()
@@ -257,10 +289,8 @@ class CompiledController:
         out = np.empty((n, self.n_outputs))
         block = 1 << 16
         for s in range(0, n, block):
+            # a NaN input needs no pass of its own: its fraction is NaN, and so is the result
             out[s : s + block] = self._evaluate_block(a2[s : s + block])
-        bad = np.isnan(a2).any(axis=1)
-        if bad.any():
-            out[bad] = np.nan
         return out[0] if single else out
 
     def _evaluate_block(self, x: FloatArray) -> FloatArray:
@@ -269,13 +299,17 @@ class CompiledController:
         locs = [loc.locate(c) for loc, c in zip(self._locators, cols, strict=True)]
         if self.n_inputs == 2 and self.n_outputs == 1:
             (i, t), (j, u) = locs
-            cell = i * self._n1c + j
-            c = self._coef2[cell]
-            r = c[:, 3] * t
-            r += c[:, 2]
+            cell = i * self._n1c
+            cell += j
+            c0, c1, c2, c3 = self._coef2_cols
+            r = np.take(c3, cell)
+            r *= t
+            r += np.take(c2, cell)
             r *= u
-            r += c[:, 1] * t
-            r += c[:, 0]
+            c1t = np.take(c1, cell)
+            c1t *= t
+            r += c1t
+            r += np.take(c0, cell)
             out: FloatArray = r.reshape(n, 1)
             return out
         base = np.zeros(n, dtype=np.intp)
