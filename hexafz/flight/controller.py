@@ -143,6 +143,26 @@ class FlightController:
         """The target is on the ground (at or below the resting hub height)."""
         return self.target[2] <= self.cfg.ground_z + 1e-9
 
+    def _landing_setpoint(self, vz: float) -> float:
+        """Altitude setpoint of a landing. Sequential: hold altitude until over the spot,
+        then aim landing_sink below the ground, so that stabZ keeps descending at the sink
+        rate its speed terms allow; drifting past land_pause_radius pauses the descent,
+        except below the decision height, where a pause only bounces on the slackening
+        tether. Touchdown (slow, on the gear) sets ``landed``: the motors go idle."""
+        cfg = self.cfg
+        off = math.hypot(self.target[0] - self.pos[0], self.target[1] - self.pos[1])
+        low = self.pos[2] < cfg.ground_z + cfg.decision_height
+        going_on = self.descending and (low or off < cfg.land_pause_radius)
+        self.descending = self.phase == "move" and (off < cfg.land_radius or going_on)
+        if cfg.priority != "sequential" or self.descending:
+            z_sp = cfg.ground_z - cfg.landing_sink
+            self.hold_z = self.pos[2]  # where to wait if the descent pauses
+        else:
+            z_sp = self.hold_z
+        if self.pos[2] < cfg.ground_z + 0.05 and abs(vz) < cfg.touchdown_speed:
+            self.landed = True
+        return z_sp
+
     def set_view(self, view: tuple[float, float]) -> None:
         self.view = (float(view[0]), float(view[1]))
         if self.cfg.priority == "sequential" and self.phase == "move":
@@ -171,28 +191,8 @@ class FlightController:
             self._outer(yaw)
         self.ticks = tick + 1
 
-        # altitude; a landing aims below the ground so that stabZ keeps descending (at the
-        # sink rate its speed terms allow) until touchdown, where the motors go idle
-        z_sp = self.target[2]
         vz = self.vel[2]
-        if self.landing:
-            off = math.hypot(self.target[0] - self.pos[0], self.target[1] - self.pos[1])
-            # hysteresis: a descent begun inside land_radius goes on until land_pause_radius
-            # below the decision height the landing goes on whatever the drift: a pause
-            # that low only bounces on the slackening tether
-            low = self.pos[2] < cfg.ground_z + cfg.decision_height
-            if off < cfg.land_radius or (self.descending and (low or off < cfg.land_pause_radius)):
-                self.descending = self.phase == "move"
-            else:
-                self.descending = False
-            if cfg.priority != "sequential" or self.descending:
-                z_sp = cfg.ground_z - cfg.landing_sink
-                self.hold_z = self.pos[2]  # where to wait if the descent is interrupted
-            else:
-                z_sp = self.hold_z  # sequential: over the landing spot first, then descend
-            if (not self.landed and self.pos[2] < cfg.ground_z + 0.05
-                    and abs(vz) < cfg.touchdown_speed):
-                self.landed = True
+        z_sp = self._landing_setpoint(vz) if self.landing else self.target[2]
         z_err = z_sp - self.pos[2]
         rec = self.record
         if tick % cfg.ticks_per_altitude == 0:

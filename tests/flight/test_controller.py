@@ -173,3 +173,50 @@ def test_each_controller_runs_at_its_own_rate() -> None:
         # between its runs stabZ's output is held: the collective never falls back to hover
         assert out[0] == pytest.approx(HOVER * 1.1)
     assert calls == {"stabX": 60, "stabZ": 30, "stab_yaw": 20, "hnav": 2 * 10}
+
+
+def _landing_controller(start: tuple[float, float, float]) -> FlightController:
+    cfg = ControlConfig(HOVER, tuple(ROTOR_AZIMUTHS_RAD), tuple(ROTOR_REACTION), 1 / 60, 6,
+                        ground_z=0.2, priority="sequential")
+    table = {"stabX": zero, "stabY": zero, "stabZ": lambda e, _v: max(-0.3, min(0.3, e)),
+             "stab_yaw": zero, "hnav": zero}
+    fc = FlightController(table, cfg, start, 0.0)
+    fc.set_target((2.0, 0.0, 0.0), None)  # a landing 2 m east
+    return fc
+
+
+def test_sequential_landing_holds_altitude_until_over_the_spot() -> None:
+    fc = _landing_controller((0.0, 0.0, 3.0))
+    out = fc.tick(0.0, (0.0, 0.0, 3.0), LEVEL, AT_REST)
+    assert fc.landing and not fc.descending
+    assert out == pytest.approx([HOVER] * 6)
+    assert fc.s["uavZ_error"] == pytest.approx(0.0)
+
+
+def test_over_the_spot_the_landing_aims_below_the_ground() -> None:
+    fc = _landing_controller((1.9, 0.0, 3.0))
+    out = fc.tick(0.0, (1.9, 0.0, 3.0), LEVEL, AT_REST)
+    assert fc.descending
+    assert fc.s["uavZ_error"] == pytest.approx(0.2 - 0.5 - 3.0)
+    assert out == pytest.approx([HOVER * 0.7] * 6)
+
+
+@pytest.mark.parametrize(("z", "pauses"), [(3.0, True), (0.8, False)])
+def test_drifting_off_pauses_the_descent_above_the_decision_height(z: float,
+                                                                   pauses: bool) -> None:
+    fc = _landing_controller((1.9, 0.0, z))
+    fc.tick(0.0, (1.9, 0.0, z), LEVEL, AT_REST)
+    assert fc.descending
+    fc.tick(1 / 60, (1.3, 0.0, z), LEVEL, AT_REST)  # a gust: 0.7 m off the spot
+    assert fc.descending is not pauses
+    if pauses:  # waits where it is
+        assert fc.s["uavZ_error"] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_touchdown_idles_the_motors_and_a_new_target_takes_off() -> None:
+    fc = _landing_controller((2.0, 0.0, 0.21))
+    out = fc.tick(0.0, (2.0, 0.0, 0.21), LEVEL, AT_REST)
+    assert fc.landed and out == [0.0] * 6
+    fc.set_target((2.0, 0.0, 3.0), None)
+    out = fc.tick(1 / 60, (2.0, 0.0, 0.21), LEVEL, AT_REST)
+    assert not fc.landed and min(out) > HOVER
