@@ -396,7 +396,10 @@ def _segments_defuzz(z: FloatArray, f: FloatArray, how: str) -> tuple[FloatArray
             return np.where(area > 0, val, np.nan), area
         # maxima
         top = f.max(axis=1)
-        at = (f >= top[:, None] * (1.0 - 1e-12)) & (top[:, None] > 0)
+        # a vertex's degree is recomputed from its line, which costs about slope * eps * |z|
+        # (1e-14 here): count degrees within 1e-12 of the top (at most half of it) as maxima
+        tol = np.minimum(1e-12, 0.5 * top)[:, None]
+        at = (f >= top[:, None] - tol) & (top[:, None] > 0)
         if how == "som":
             idx = np.argmax(at, axis=1)
             val = z[np.arange(z.shape[0]), idx]

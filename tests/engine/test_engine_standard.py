@@ -189,3 +189,25 @@ def test_vectorised_equals_one_at_a_time() -> None:
     batch = evaluate(c, pts)
     for p, b in zip(pts, batch, strict=True):
         assert evaluate(c, p)[0] == b[0]
+
+
+@pytest.mark.parametrize("how", ["som", "lom", "mom"])
+def test_maxima_of_a_thin_clipped_plateau(how: str) -> None:
+    # a set clipped at a degree of 0.002: the plateau's right end is found by a line whose
+    # recomputed degree misses the clip level by ~4e-12 relative; it is still a maximum
+    from hexafz.model import And, Is, Variable
+
+    edge = Shape("trapezoid", (-1.0, -1.0, -1.0, -0.9875))
+    iv = Variable("x", (Term("A", Shape("shoulder_left", (-1.0, -0.8125)), SPAN),
+                        Term("B", Shape("shoulder_right", (-0.825, -0.5125)), SPAN)),
+                  (-1.0, 0.0), True, SPAN)
+    ov = Variable("y", (Term("E", edge, SPAN),), (-1.0, 0.0), True, SPAN)
+    rule = Rule("r", And((Is(0, 0, False, SPAN), Is(0, 1, False, SPAN)), SPAN),
+                (Consequent(0, 0, False, SPAN),), 1.0, SPAN)
+    c = Controller("thin", (iv,), (ov,), (rule,), Settings(defuzzifier=how))
+    x = float.fromhex("-0x1.a610776c4e8dcp-1")  # found by hypothesis
+    w = trace(c, [x]).outputs[0].activations[0].activation
+    assert 0.002 < w < 0.0021
+    end = -0.9875 - w * 0.0125  # where the descending edge meets the clip level
+    want = {"som": -1.0, "lom": end, "mom": 0.5 * (-1.0 + end)}[how]
+    assert evaluate(c, np.array([x]))[0] == pytest.approx(want, abs=1e-12)
