@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import gc
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -11,7 +10,7 @@ from pathlib import Path
 from hexafz.checks import check
 from hexafz.diagnostics import Diagnostic, Severity
 from hexafz.discover import files_for
-from hexafz.loader import LoadResult, load_files, load_path
+from hexafz.loader import LoadResult, cycle_collector_paused, load_files, load_path
 from hexafz.source import SourceFile, Span
 
 
@@ -82,19 +81,10 @@ def selected(code: str, select: Sequence[str], ignore: Sequence[str]) -> bool:
 
 def lint(paths: Sequence[str], *, inputs: str | None = None, outputs: str | None = None,
          select: Sequence[str] = (), ignore: Sequence[str] = ()) -> LintRun:
-    """Load and check every controller the paths name.
-
-    The trees and models are many small objects without reference cycles; the cycle collector
-    is paused meanwhile, which saves its repeated scans of a growing heap (a third of the time
-    on a 10,000-rule file) and changes nothing else.
-    """
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
+    """Load and check every controller the paths name (the cycle collector paused, as in
+    ``hexafz.loader.load_files``)."""
+    with cycle_collector_paused():
         return _lint(paths, inputs, outputs, select, ignore)
-    finally:
-        if enabled:
-            gc.enable()
 
 
 def _lint(paths: Sequence[str], inputs: str | None, outputs: str | None,

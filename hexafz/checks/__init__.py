@@ -5,7 +5,7 @@ from __future__ import annotations
 from hexafz.checks import coverage, legacy, rulebase
 from hexafz.checks.suppress import Suppressions
 from hexafz.diagnostics import Diagnostic
-from hexafz.loader import LoadResult
+from hexafz.loader import LoadResult, cycle_collector_paused
 
 MODEL_CHECKS = (
     rulebase.check_use,
@@ -19,6 +19,11 @@ MODEL_CHECKS = (
 
 def check(result: LoadResult) -> list[Diagnostic]:
     """Every diagnostic for one loaded controller, suppressions applied, sorted by place."""
+    with cycle_collector_paused():
+        return _check(result)
+
+
+def _check(result: LoadResult) -> list[Diagnostic]:
     found = list(result.diagnostics)
     for path, source in result.sources.items():
         tree = result.trees.get(path)
