@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -31,6 +32,11 @@ def run_fly(mission_path: str | None, out_dir: str | None, *, gui: bool = False,
         controllers = load_flight_controllers(mission.controllers, Semantics(mission.semantics))
     except ControllerSetupError as exc:
         return _error(f"the controllers cannot fly:\n{exc}")
+    if gui and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                                         or os.environ.get("WAYLAND_DISPLAY")):
+        # PyBullet's GUI would print "cannot connect to X server" and exit the process
+        return _error("--gui needs a display, and DISPLAY is not set (run headless without "
+                      "--gui, or record a chase view with --video FILE.gif)")
     if video is not None and not video.lower().endswith(".gif"):
         return _error(f"--video {video}: only .gif is written")
     stamp = time.strftime("%Y%m%d-%H%M%S")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import pytest
@@ -109,3 +110,16 @@ def test_the_chapter_missions_hold_the_chapter_tables() -> None:
     t3 = load_mission(MISSIONS / "table3-short-flight.yaml")
     assert [w.position for w in t3.waypoints] == [(-20, 18, 3), (-18, 18, 3), (-23, 22, 5)]
     assert t2.scene.payload.mass == 0.3 and t2.scene.payload.cable_length == 1.0
+
+
+def test_gui_without_a_display_is_a_clear_error(tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    if not sys.platform.startswith("linux"):
+        pytest.skip("the DISPLAY check is for X11/Wayland")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["fly", str(MISSIONS / "smoke.yaml"), "--gui", "--out",
+                                       str(out)])
+    assert result.exit_code == 2 and "--gui needs a display" in result.stderr
+    assert not out.exists()
