@@ -11,6 +11,7 @@ from pathlib import Path
 import click
 
 from hexafz import __version__
+from hexafz.cli_numeric import compile_cmd, eval_cmd, surface_cmd
 from hexafz.report import FORMATS, list_codes, render
 
 
@@ -78,22 +79,9 @@ def _list_codes() -> str:
     return list_codes()
 
 
-def _register_optional() -> None:
-    """Commands whose modules are built elsewhere in the tree register themselves here."""
-    try:
-        from hexafz.cli_numeric import (  # type: ignore[import-not-found,unused-ignore]  # written alongside
-            compile_cmd,
-            eval_cmd,
-            surface_cmd,
-        )
-    except ImportError:
-        return
-    main.add_command(eval_cmd, "eval")
-    main.add_command(compile_cmd, "compile")
-    main.add_command(surface_cmd, "surface")
-
-
-_register_optional()
+main.add_command(eval_cmd, "eval")
+main.add_command(compile_cmd, "compile")
+main.add_command(surface_cmd, "surface")
 
 
 @main.command("fly")
