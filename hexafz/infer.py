@@ -411,10 +411,12 @@ def _segments_defuzz(z: FloatArray, f: FloatArray, how: str) -> tuple[FloatArray
             pw = np.where(plate, w, 0.0)
             plen = pw.sum(axis=1)
             pc = (pw * 0.5 * (z0 + z1)).sum(axis=1)
-            distinct = np.concatenate(
-                [np.ones((z.shape[0], 1), dtype=bool), np.diff(z, axis=1) > 0], axis=1
+            # a maximising point once, even where a vertical edge repeats its abscissa
+            repeat = np.concatenate(
+                [np.zeros((z.shape[0], 1), dtype=bool), (np.diff(z, axis=1) <= 0) & at[:, :-1]],
+                axis=1,
             )
-            pts = at & distinct
+            pts = at & ~repeat
             pm = (np.where(pts, z, 0.0)).sum(axis=1) / pts.sum(axis=1)
             val = np.where(plen > 0, pc / np.where(plen > 0, plen, 1.0), pm)
         return np.where(top > 0, val, np.nan), top

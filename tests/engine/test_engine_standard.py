@@ -75,18 +75,36 @@ def test_random_controllers_other_defuzzifiers(c: Controller, seed: int) -> None
     lo, hi = c.outputs[0].universe
     cell = (hi - lo) / RES
     bad = np.abs(got - want) > 2.0 * cell + 1e-12
+    how = c.settings.defuzzifier
     for i in np.flatnonzero(bad.ravel()):
-        if c.settings.defuzzifier in ("som", "lom"):
+        if how in ("som", "lom", "mom"):
             # a tie between separate maxima of equal height: fuzzylite's samples pick one by
             # rounding, so judge ours against the definition on a dense grid instead
-            z = np.linspace(lo, hi, 400_001)
-            agg = _aggregate(c, list(pts[i]), z)
-            top = z[agg >= agg.max() - 1e-12]
-            ends = top.min() if c.settings.defuzzifier == "som" else top.max()
-            bad[i] = abs(got[i, 0] - ends) > 2.0 * (hi - lo) / 400_000
-        elif c.settings.defuzzifier == "mom":
-            bad[i] = abs(got[i, 0] - want[i, 0]) > 0.01 * (hi - lo)
+            expected = _dense_maximum(c, list(pts[i]), how)
+            bad[i] = abs(got[i, 0] - expected) > 2.0 * (hi - lo) / 400_000
     assert not bad.any(), (c.settings, pts[bad.ravel()], got[bad], want[bad])
+
+
+def _dense_maximum(c: Controller, x: list[float], how: str) -> float:
+    """som / lom / mom by definition on 400,001 samples: the ends of the set of maxima, and
+    for mom its mean, plateaus weighted by their length (isolated maximising points, when
+    there is no plateau, count alike)."""
+    lo, hi = c.outputs[0].universe
+    z = np.linspace(lo, hi, 400_001)
+    agg = _aggregate(c, x, z)
+    at = agg >= agg.max() - 1e-12
+    top = z[at]
+    if how != "mom":
+        return float(top.min() if how == "som" else top.max())
+    # runs of consecutive maximising samples: a run of more than a few samples is a plateau
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], at.astype(int), [0]])))
+    runs = [(z[a], z[b - 1]) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+    cell = (hi - lo) / 400_000
+    plateaus = [(a, b) for a, b in runs if b - a > 4 * cell]
+    if plateaus:
+        length = sum(b - a for a, b in plateaus)
+        return float(sum((b - a) * 0.5 * (a + b) for a, b in plateaus) / length)
+    return float(np.mean([0.5 * (a + b) for a, b in runs]))
 
 
 def _aggregate(c: Controller, x: list[float], z: np.ndarray) -> np.ndarray:
@@ -211,3 +229,18 @@ def test_maxima_of_a_thin_clipped_plateau(how: str) -> None:
     end = -0.9875 - w * 0.0125  # where the descending edge meets the clip level
     want = {"som": -1.0, "lom": end, "mom": 0.5 * (-1.0 + end)}[how]
     assert evaluate(c, np.array([x]))[0] == pytest.approx(want, abs=1e-12)
+
+
+@pytest.mark.parametrize("how", ["som", "lom", "mom"])
+def test_maximum_on_a_vertical_edge(how: str) -> None:
+    # product implication keeps the peak a single point, on the set's vertical left edge:
+    # the edge repeats the abscissa, and the maximum must still be found there once
+    from hexafz.model import Is, Variable
+
+    iv = Variable("x", (Term("A", Shape("shoulder_left", (0.0, 1.0)), SPAN),), (0.0, 1.0), True,
+                  SPAN)
+    ov = Variable("y", (Term("E", Shape("triangle", (-0.9875, -0.9875, -0.975)), SPAN),),
+                  (-1.0, 0.0), True, SPAN)
+    rule = Rule("r", Is(0, 0, False, SPAN), (Consequent(0, 0, False, SPAN),), 1.0, SPAN)
+    c = Controller("edge", (iv,), (ov,), (rule,), Settings(implication="prod", defuzzifier=how))
+    assert evaluate(c, np.array([0.22]))[0] == pytest.approx(-0.9875, abs=1e-12)
