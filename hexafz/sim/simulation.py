@@ -47,8 +47,8 @@ from typing import Any, Final, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
-import pybullet as p
 
+from hexafz.sim._pybullet import pybullet as p
 from hexafz.sim.scene import Obstacle, Scene
 from hexafz.sim.sensors import Sensor, SensorReadings, Snapshot
 from hexafz.sim.wind import WindField
