@@ -358,13 +358,20 @@ def _finish(out: Path, result: FlightResult, telemetry: TelemetryWriter, mission
         "rules": result.rules,
         "files": files,
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_jsonable) + "\n",
+    (out / "summary.json").write_text(json.dumps(_jsonable(summary), indent=2) + "\n",
                                       encoding="utf-8")
 
 
 def _jsonable(value: object) -> object:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
+    """Floats to 4 decimals (NaN and infinities, which JSON has not, to null)."""
+    if isinstance(value, float):
+        return round(value, 4) if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if value is None or isinstance(value, bool | int | str):
+        return value
     return str(value)
 
 

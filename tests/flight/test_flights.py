@@ -37,7 +37,11 @@ def project_controllers() -> FlightControllers:
 
 def _fly(mission: Mission, out: Path, fcs: FlightControllers, **kw: object) -> dict[str, object]:
     fly(mission, FlyOptions(out, plots=False, **kw), fcs)  # type: ignore[arg-type]
-    summary: dict[str, object] = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    def no_nan(name: str) -> object:
+        raise AssertionError(f"summary.json holds {name}, which is not JSON")
+
+    summary: dict[str, object] = json.loads((out / "summary.json").read_text(encoding="utf-8"),
+                                            parse_constant=no_nan)
     return summary
 
 
