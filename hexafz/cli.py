@@ -92,7 +92,8 @@ main.add_command(surface_cmd, "surface")
 @click.option("--video", type=click.Path(dir_okay=False), default=None,
               help="Record a chase view as an animated GIF.")
 @click.option("--camera", is_flag=True, help="Save onboard camera frames (1 per second).")
-@click.option("--seed", type=int, default=None, help="Override the mission's seed.")
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Override the mission's seed.")
 @click.option("--quiet", "-q", is_flag=True, help="No live status line.")
 @click.option("--interactive", is_flag=True,
               help="The chapter's panel on stdin: 's x y z' target, 'y x y' heading, 'q'.")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -39,8 +40,12 @@ def run_fly(mission_path: str | None, out_dir: str | None, *, gui: bool = False,
                       "--gui, or record a chase view with --video FILE.gif)")
     if video is not None and not video.lower().endswith(".gif"):
         return _error(f"--video {video}: only .gif is written")
+    if video is not None and not Path(video).resolve().parent.is_dir():
+        return _error(f"--video {video}: directory {Path(video).parent} does not exist")
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    out = Path(out_dir) if out_dir else Path("runs") / f"{mission.name}-{stamp}"
+    # the name is free text: only safe characters reach the file system
+    slug = re.sub(r"[^A-Za-z0-9._-]+", "-", mission.name).strip(".-") or "mission"
+    out = Path(out_dir) if out_dir else Path("runs") / f"{slug}-{stamp}"
     if out.exists() and any(out.iterdir()):
         return _error(f"--out {out}: directory exists and is not empty")
     try:

@@ -222,18 +222,18 @@ class FlightController:
         s["yaw_error"], s["yaw_rate"] = yaw_err, yaw_rate
         s["Oroll"], s["Opitch"] = o_roll, o_pitch
 
-        out = self.commands
         if self.landed:
-            for i in range(6):
-                out[i] = 0.0
-            return out
+            self.commands = [0.0] * 6
+            return self.commands
         # mixer
         tilt = max(math.cos(roll) * math.cos(pitch), 0.5)
         collective = cfg.hover_command * (1.0 + throttle) / tilt
         sn, cs, rc = self._sin, self._cos, self._react
+        out = [0.0] * 6  # a new list each tick: callers may keep the last one
         for i in range(6):
             u = collective + o_roll * sn[i] - o_pitch * cs[i] + o_yaw * rc[i]
             out[i] = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+        self.commands = out
         return out
 
     def _estimate(self, time: float, gps: Sequence[float], roll: float, pitch: float,

@@ -12,7 +12,7 @@ import queue
 import sys
 import threading
 import time as wallclock
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -141,6 +141,10 @@ def fly(mission: Mission, options: FlyOptions,
     except KeyboardInterrupt:
         result.reason = "interrupted (Ctrl-C)"
         result.success = False
+    except Exception as exc:  # a bug: the summary says so, then the traceback follows
+        result.reason = f"internal error: {type(exc).__name__}: {exc}"
+        result.success = False
+        raise
     finally:
         wall = wallclock.perf_counter() - started
         result.wall_time_s = wall
@@ -182,14 +186,15 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
         ticks += 1
         if fault is not None:
             result.crashed = fault.kind in ("crash", "flipped", "non-finite")
-            result.reason = f"{fault.kind}: {fault.reason}"
-            _row(telemetry, sim, fc, index, commands)
+            result.reason = (fault.reason if fault.reason.startswith(fault.kind)
+                             else f"{fault.kind}: {fault.reason}")
+            _row(telemetry, sim, fc, index, commands, r.gps)
             return
         if ticks % k_outer:
             continue
         t = sim.time
         st = sim.state()
-        _row(telemetry, sim, fc, index, commands, st)
+        _row(telemetry, sim, fc, index, commands, r.gps, st)
         if realtime:
             lag = t - (wallclock.perf_counter() - wall0)
             if lag > 0:
@@ -204,7 +209,8 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
             while not panel.commands.empty():
                 cmd, nums = panel.commands.get()
                 if cmd == "q":
-                    result.reason = result.reason if dwell_until else "stopped from the panel"
+                    result.reason = ("all waypoints reached; stopped from the panel" if dwell_until
+                                     else "stopped from the panel")
                     result.success = dwell_until is not None
                     return
                 if cmd == "s":
@@ -278,13 +284,14 @@ def _unit(a: tuple[float, float, float], b: tuple[float, float, float]) -> tuple
 
 
 def _row(telemetry: TelemetryWriter, sim: Simulation, fc: FlightController, index: int,
-         commands: list[float], st: VehicleState | None = None) -> None:
+         commands: list[float], gps: Sequence[float], st: VehicleState | None = None) -> None:
     state = st if st is not None else sim.state()
     s = fc.s
     nan = math.nan
     view = fc.view
     pos, tgt = fc.pos, fc.target
-    row: list[float | str] = [sim.time, float(index + 1), fc.phase, pos[0], pos[1], pos[2]]
+    row: list[float | str] = [sim.time, float(index + 1), fc.phase, gps[0], gps[1], gps[2],
+                              pos[0], pos[1], pos[2]]
     row += [s[k] for k in SIGNALS]
     row += [tgt[0], tgt[1], tgt[2], view[0] if view else nan, view[1] if view else nan]
     row += [s[k] for k in ATTITUDE_SIGNALS]
@@ -323,8 +330,12 @@ def _finish(out: Path, result: FlightResult, telemetry: TelemetryWriter, mission
     # a slack tether (the payload on the ground) does not swing, whatever its angle
     swings = [0.0 if slack == 1.0 else sw for sw, slack in
               zip(telemetry.column("swing_deg"), telemetry.column("cable_slack"), strict=True)]
+    # settling is only observable over at least one pendulum period at the waypoint
+    pl = mission.scene.payload
+    period = 2.0 * math.pi * math.sqrt(pl.cable_length / mission.scene.gravity)
     for m, start, end in settle_windows:
-        m.swing_settle_s = swing_settle_time(times, swings, start, end)
+        if end - start >= period:
+            m.swing_settle_s = swing_settle_time(times, swings, start, end)
     files = ["telemetry.csv", "summary.json"]
     if options.plots and telemetry.rows:
         try:

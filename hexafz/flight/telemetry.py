@@ -14,7 +14,8 @@ from hexafz.sim import ROTOR_NAMES
 
 COLUMNS: tuple[str, ...] = (
     "time", "waypoint", "phase",
-    "gpsX", "gpsY", "gpsZ",
+    "gpsX", "gpsY", "gpsZ",  # the latest GPS fix, as the original telemetry printed it
+    "estX", "estY", "estZ",  # the controller's estimate (complementary filter) it flies on
     "gpsX_error", "gpsY_error", "gpsZ_error",
     "drift_angle", "uav_goal_angle", "uav_goal_dist", "speed_uavZ", "speed_goal",
     "gpsX_setpoint", "gpsY_setpoint", "gpsZ_setpoint", "viewX_setpoint", "viewY_setpoint",

@@ -123,3 +123,29 @@ def test_gui_without_a_display_is_a_clear_error(tmp_path: Path,
                                        str(out)])
     assert result.exit_code == 2 and "--gui needs a display" in result.stderr
     assert not out.exists()
+
+
+def test_negative_seed_is_a_usage_error(tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["fly", str(MISSIONS / "smoke.yaml"), "--seed", "-5",
+                                       "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2 and "--seed" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_video_into_a_missing_directory_is_refused_before_flying(tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["fly", str(MISSIONS / "smoke.yaml"), "--video",
+                                       str(tmp_path / "nope" / "x.gif"), "--out",
+                                       str(tmp_path / "o")])
+    assert result.exit_code == 2 and "does not exist" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_mission_name_cannot_steer_the_output_directory(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    mission = tmp_path / "m.yaml"
+    mission.write_text(GOOD.replace("name: t", "name: ../../escape me"), encoding="utf-8")
+    result = CliRunner().invoke(main, ["fly", str(mission), "--quiet", "--no-plots"])
+    assert result.exit_code in (0, 1), result.output
+    (run,) = (tmp_path / "runs").iterdir()
+    assert run.name.startswith("escape-me-")
