@@ -46,18 +46,21 @@ def check_cmd(paths: tuple[str, ...], inputs: str | None, outputs: str | None,
               fmt: str | None, strict: bool | None, select: str | None, ignore: str | None,
               list_codes: bool, output: str | None) -> None:
     """Check .fz controllers: a file (siblings found beside it), a directory, or several."""
-    from hexafz.lint import _codes, find_config, lint
+    from hexafz.lint import LintConfigError, _codes, find_config, lint
 
     if list_codes:
         click.echo(_list_codes(), nl=False)
         return
     if not paths:
         raise UserError("no path given: hexafz check PATH ... (a .fz file or a directory)")
-    config, _ = find_config()
-    fmt = fmt or (config.format if config.format in FORMATS else "text")
-    run = lint(paths, inputs=inputs, outputs=outputs,
-               select=_codes(select) if select is not None else config.select,
-               ignore=_codes(ignore) if ignore is not None else config.ignore)
+    try:
+        config, _ = find_config()
+        chosen = _codes(select, "--select") if select is not None else config.select
+        skipped = _codes(ignore, "--ignore") if ignore is not None else config.ignore
+    except LintConfigError as exc:
+        raise UserError(str(exc)) from None
+    fmt = fmt or config.format
+    run = lint(paths, inputs=inputs, outputs=outputs, select=chosen, ignore=skipped)
     text = render(fmt, run.diagnostics, run.sources)
     if output:
         try:

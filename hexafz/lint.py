@@ -8,9 +8,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from hexafz.checks import check
-from hexafz.diagnostics import Diagnostic, Severity
-from hexafz.discover import files_for
+from hexafz.diagnostics import CODES, Diagnostic, Severity, did_you_mean
+from hexafz.discover import ControllerFiles, files_for
 from hexafz.loader import LoadResult, cycle_collector_paused, load_files, load_path
+from hexafz.report import FORMATS
 from hexafz.source import SourceFile, Span
 
 
@@ -38,34 +39,71 @@ class LintRun:
         return 0
 
 
-def _codes(value: object) -> tuple[str, ...]:
+class LintConfigError(ValueError):
+    """A mistake in ``[tool.hexafz]`` or in --select/--ignore: the CLI exits 2 with it."""
+
+
+CONFIG_KEYS = ("select", "ignore", "strict", "format")
+
+
+def _codes(value: object, where: str = "--select/--ignore") -> tuple[str, ...]:
+    """Code prefixes from "E1,W4" or ["E1", "W4"]; each must start at least one code."""
     if isinstance(value, str):
-        return tuple(v.strip() for v in value.split(",") if v.strip())
-    if isinstance(value, list):
-        return tuple(str(v).strip() for v in value)
-    return ()
+        items = [v.strip() for v in value.split(",")]
+    elif isinstance(value, list) and all(isinstance(v, str) for v in value):
+        items = [v.strip() for v in value]
+    else:
+        raise LintConfigError(f"{where}: expected code prefixes like \"E1,W4\" or a list of "
+                              f"strings, got {value!r}")
+    prefixes = tuple(v for v in items if v)
+    for prefix in prefixes:
+        if not any(code.startswith(prefix.upper()) for code in CODES):
+            raise LintConfigError(f"{where}: {prefix!r} is the start of no diagnostic code "
+                                  f"(hexafz check --list-codes)")
+    return tuple(p.upper() for p in prefixes)
 
 
 def find_config(start: Path | None = None) -> tuple[LintConfig, str | None]:
-    """Defaults from ``[tool.hexafz]`` of the nearest pyproject.toml above ``start``."""
+    """Defaults from ``[tool.hexafz]`` of the nearest pyproject.toml above ``start``; a
+    mistake there raises LintConfigError naming file and key (a CI gate must not be switched
+    by a typo without anyone noticing)."""
     here = (start or Path.cwd()).resolve()
     for d in (here, *here.parents):
         candidate = d / "pyproject.toml"
         if candidate.is_file():
-            try:
-                data = tomllib.loads(candidate.read_text(encoding="utf-8"))
-            except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
-                return LintConfig(), None
-            section = data.get("tool", {}).get("hexafz", {})
-            if not isinstance(section, dict):
-                return LintConfig(), str(candidate)
-            return LintConfig(
-                select=_codes(section.get("select")),
-                ignore=_codes(section.get("ignore")),
-                strict=bool(section.get("strict", False)),
-                format=str(section.get("format", "text")),
-            ), str(candidate)
+            return _read_config(candidate), str(candidate)
     return LintConfig(), None
+
+
+def _read_config(path: Path) -> LintConfig:
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise LintConfigError(f"{path}: cannot read it: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise LintConfigError(f"{path}: not valid TOML: {exc}") from None
+    tool = data.get("tool", {})
+    section = tool.get("hexafz", {}) if isinstance(tool, dict) else {}
+    if not isinstance(section, dict):
+        raise LintConfigError(f"{path}: [tool.hexafz] must be a table")
+    for key in section:
+        if key not in CONFIG_KEYS:
+            hint = did_you_mean(key, CONFIG_KEYS)
+            raise LintConfigError(f"{path}: [tool.hexafz] {key}: unknown key"
+                                  + (f" ({hint})" if hint else "")
+                                  + f"; known: {', '.join(CONFIG_KEYS)}")
+    strict = section.get("strict", False)
+    if not isinstance(strict, bool):
+        raise LintConfigError(f"{path}: [tool.hexafz] strict: expected true or false, "
+                              f"got {strict!r}")
+    fmt = section.get("format", "text")
+    if fmt not in FORMATS:
+        raise LintConfigError(f"{path}: [tool.hexafz] format: {fmt!r} is not one of "
+                              f"{', '.join(FORMATS)}")
+    return LintConfig(
+        select=_codes(section.get("select", []), f"{path}: [tool.hexafz] select"),
+        ignore=_codes(section.get("ignore", []), f"{path}: [tool.hexafz] ignore"),
+        strict=strict, format=str(fmt))
 
 
 #: portability notes (reading a file with the original C++ loader): only when selected
@@ -90,6 +128,7 @@ def lint(paths: Sequence[str], *, inputs: str | None = None, outputs: str | None
 def _lint(paths: Sequence[str], inputs: str | None, outputs: str | None,
           select: Sequence[str], ignore: Sequence[str]) -> LintRun:
     run = LintRun([])
+    seen: set[ControllerFiles] = set()  # its _i_, _o_ and _r_ files all name one controller
     for path in paths:
         if inputs is not None or outputs is not None:
             results = [load_files(files_for(path, inputs, outputs))]
@@ -99,6 +138,9 @@ def _lint(paths: Sequence[str], inputs: str | None, outputs: str | None,
         else:
             results = load_path(path)
         for r in results:
+            if r.files in seen:
+                continue
+            seen.add(r.files)
             run.results.append(r)
             run.sources.update(r.sources)
             run.diagnostics.extend(

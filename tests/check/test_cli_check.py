@@ -7,6 +7,7 @@ import json
 import re
 from pathlib import Path
 
+import pytest
 from checkhelp import INPUTS, OUTPUTS, RULES, SINGLE, run_cli, write_demo
 
 # a rule name used twice (W204) and a rule naming an unknown term (E201); with an error the
@@ -291,3 +292,38 @@ def test_portability_notes_are_opt_in(tmp_path: Path) -> None:
     assert r.stdout.startswith("one.fz:1:1: I504 info: the declaration 'defuzzifier:'")
     assert "one.fz:13:7: I503 info: a tab" in r.stdout
     assert r.exit_code == 0
+
+
+BAD_CONFIGS = [
+    ('[tool.hexafz]\nstrict = "false"\n', "strict: expected true or false"),
+    ('[tool.hexafz]\nformat = "xml"\n', "format: 'xml' is not one of"),
+    ("[tool.hexafz]\nselect = 5\n", "select: expected code prefixes"),
+    ('[tool.hexafz]\nselect = ["ZZZ"]\n', "'ZZZ' is the start of no diagnostic code"),
+    ("[tool.hexafz]\nstrictness = true\n", "strictness: unknown key (did you mean 'strict'?)"),
+    ("[tool.hexafz\nstrict = true\n", "not valid TOML"),
+]
+
+
+@pytest.mark.parametrize(("text", "fragment"), BAD_CONFIGS)
+def test_a_mistake_in_the_pyproject_section_is_exit_2(tmp_path: Path, text: str,
+                                                      fragment: str) -> None:
+    # a CI gate must not be switched on or off by a typo without a word
+    write_demo(tmp_path)
+    (tmp_path / "pyproject.toml").write_text(text)
+    r = run_cli(["check", "."], tmp_path)
+    assert r.exit_code == 2
+    assert fragment in r.stderr and "pyproject.toml" in r.stderr
+
+
+def test_an_unknown_select_prefix_is_exit_2(tmp_path: Path) -> None:
+    write_demo(tmp_path)
+    r = run_cli(["check", "--select", "W9", "."], tmp_path)
+    assert r.exit_code == 2 and "'W9' is the start of no diagnostic code" in r.stderr
+
+
+def test_three_files_of_one_controller_count_once(tmp_path: Path) -> None:
+    write_demo(tmp_path)
+    files = sorted(p.name for p in tmp_path.glob("*.fz"))
+    assert len(files) == 3
+    r = run_cli(["check", *files], tmp_path)
+    assert r.exit_code == 0 and "1 controller checked" in r.stderr
