@@ -17,6 +17,9 @@ import click
 
 from hexafz.model import Controller, Semantics
 
+#: --resolution beyond this many table nodes in all is refused (memory and minutes)
+MAX_TABLE_NODES = 4_000_000
+
 
 class UserError(click.ClickException):
     """A one-line message and exit code 2."""
@@ -24,7 +27,7 @@ class UserError(click.ClickException):
     exit_code = 2
 
     def show(self, file: Any = None) -> None:
-        click.echo(f"error: {self.message}", err=True)
+        click.echo(f"hexafz: error: {self.message}", err=True)
 
 
 def _load(path: str) -> Controller:
@@ -144,6 +147,9 @@ def compile_cmd(path: str, out: str, resolution: int | None, tolerance: float | 
     if tolerance is not None and not (math.isfinite(tolerance) and tolerance > 0):
         raise UserError("compile: --tolerance must be a positive number")
     ctrl = _load(path)
+    if resolution is not None and resolution ** len(ctrl.inputs) > MAX_TABLE_NODES:
+        raise UserError(f"compile: --resolution {resolution} makes {resolution}^"
+                        f"{len(ctrl.inputs)} nodes, more than {MAX_TABLE_NODES:,}")
     try:
         cc = compile_controller(ctrl, _semantics(semantics), resolution, tolerance)
     except ValueError as exc:
@@ -154,6 +160,14 @@ def compile_cmd(path: str, out: str, resolution: int | None, tolerance: float | 
         raise UserError(f"cannot write {out}: {exc.strerror or exc}") from None
     click.echo(f"wrote {out} ({semantics} semantics)")
     click.echo(cc.report.format_text(cc.input_names))
+    if tolerance is not None:
+        missed = [o for o in cc.report.outputs if o.max_abs > tolerance]
+        for o in missed:
+            click.echo(f"{o.name}: --tolerance {tolerance:g} not reached: max error "
+                       f"{o.max_abs:.3g} with {cc.values[..., 0].size:,} nodes: the compiler's node "
+                       f"budget ran out", err=True)
+        if missed:
+            sys.exit(1)
 
 
 @click.command("surface")
@@ -184,6 +198,10 @@ def surface_cmd(path: str, xname: str | None, yname: str | None, fixes: tuple[st
 
     if resolution < 2:
         raise UserError("surface: --resolution must be at least 2")
+    if plot and not plot.lower().endswith(".png"):
+        raise UserError(f"surface: --plot {plot}: only .png is drawn")
+    if xname and xname == yname:
+        raise UserError(f"surface: --x and --y both name {xname}: choose two different inputs")
     if not (math.isfinite(tolerance) and tolerance >= 0):
         raise UserError("surface: --tolerance must be a non-negative number")
     ctrl = _load(path)
@@ -218,7 +236,7 @@ def surface_cmd(path: str, xname: str | None, yname: str | None, fixes: tuple[st
     except sf.SurfaceError as exc:
         raise UserError(str(exc)) from None
     except OSError as exc:
-        raise UserError(f"cannot write: {exc.strerror or exc}") from None
+        raise UserError(f"{exc.filename or 'a file'}: {exc.strerror or exc}") from None
     if baseline:
         if cmp.ok:
             click.echo(f"surface matches {baseline} within {tolerance:g} "

@@ -314,3 +314,27 @@ def test_surface_binary_baseline(tmp_path: Path) -> None:
     path = tmp_path / "base.csv"
     path.write_bytes(b"\xff\xfe\x00\x81" * 50)
     assert_user_error(run("surface", PROJECT_Z, "--compare", path, "--exact"), "base.csv")
+
+
+def test_compile_says_when_the_tolerance_was_not_reached(tmp_path: Path) -> None:
+    res = run("compile", PROJECT_Z, "-o", tmp_path / "t.npz", "--tolerance", "1e-12")
+    assert res.exit_code == 1
+    assert "--tolerance 1e-12 not reached" in res.stderr
+    assert (tmp_path / "t.npz").is_file()  # the table made is kept, with its true report
+
+
+def test_compile_refuses_a_resolution_beyond_the_node_cap(tmp_path: Path) -> None:
+    res = run("compile", PROJECT_Z, "-o", tmp_path / "t.npz", "--resolution", "5000")
+    assert_user_error(res, "--resolution 5000", "more than 4,000,000")
+    assert not (tmp_path / "t.npz").exists()
+
+
+def test_surface_plot_must_be_png_and_nothing_is_written(tmp_path: Path) -> None:
+    res = run("surface", PROJECT_Z, "-o", tmp_path / "s.csv", "--plot", tmp_path / "p.xyz")
+    assert_user_error(res, "only .png")
+    assert not (tmp_path / "s.csv").exists()
+
+
+def test_surface_same_input_twice(tmp_path: Path) -> None:
+    res = run("surface", PROJECT_Z, "--x", "uavZ_error", "--y", "uavZ_error")
+    assert_user_error(res, "both name uavZ_error")
