@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -98,11 +99,19 @@ class Document:
         return self.lines.get(key)
 
 
+_EXPONENT_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+\Z")
+
+
 class _LineLoader(yaml.SafeLoader):
     """SafeLoader; line numbers are collected from the composed node tree."""
 
 
-def _record_lines(node: yaml.Node, path: str, lines: dict[str, int], source: str | None) -> None:
+def _record_lines(node: yaml.Node, path: str, lines: dict[str, int], source: str | None,
+                  ancestors: frozenset[int] = frozenset()) -> None:
+    if id(node) in ancestors:
+        raise ConfigError(source, path, node.start_mark.line + 1,
+                          "a YAML alias refers to a node that contains it (a recursive anchor)")
+    ancestors = ancestors | {id(node)}
     if isinstance(node, yaml.MappingNode):
         seen: set[str] = set()
         for key_node, value_node in node.value:
@@ -113,12 +122,12 @@ def _record_lines(node: yaml.Node, path: str, lines: dict[str, int], source: str
                 raise ConfigError(source, sub, line, "duplicate key")
             seen.add(key)
             lines[sub] = line
-            _record_lines(value_node, sub, lines, source)
+            _record_lines(value_node, sub, lines, source, ancestors)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             sub = join_key(path, i)
             lines[sub] = item.start_mark.line + 1
-            _record_lines(item, sub, lines, source)
+            _record_lines(item, sub, lines, source, ancestors)
 
 
 def parse_yaml(text: str, source: str | Path | None = None) -> Document:
@@ -255,6 +264,8 @@ class Section:
             raise self.error(key, f"must be <= {_fmt(maximum)}, got {_fmt(value)}")
 
     def _as_number(self, key: str | int, value: object) -> float:
+        if isinstance(value, str) and _EXPONENT_NUMBER.match(value):
+            return float(value)  # YAML 1.1 reads 1e3 (no dot) as a string
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.error(key, f"expected a number, got {_type_name(value)} {value!r}")
         return float(value)

@@ -51,6 +51,7 @@ BAD = [
      "priority: 'fastest' is not one of sequential, simultaneous"),
     ("name: t\nwaypoints:\n  - position: [0, 0, 1]\n  bad: [\n", None, "YAML"),
     ("- just\n- a list\n", 1, "expected a mapping at top level"),
+    ("name: t\nx: &a [*a]\nwaypoints:\n  - position: [0, 0, 1]\n", 2, "recursive anchor"),
     ("name: t\nstart: [0, 0, 0]\npayload: {mass: 0.3, model: rigid}\nwaypoints:\n"
      "  - position: [0, 0, 1]\n", 2, "start: a rigid payload"),
 ]
@@ -90,6 +91,14 @@ def test_out_dir_that_holds_files_is_refused(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, ["fly", str(mission), "--out", str(out), "--quiet"])
     assert result.exit_code == 2 and "not empty" in result.stderr
     assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]
+
+
+def test_exponent_numbers_without_a_dot_are_numbers(tmp_path: Path) -> None:
+    # YAML 1.1 reads 1e3 as a string; a mission author means a thousand
+    path = tmp_path / "m.yaml"
+    path.write_text("name: t\nwaypoints:\n  - position: [0, 0, 1]\n    timeout: 1e3\n",
+                    encoding="utf-8")
+    assert load_mission(path).waypoints[0].timeout == 1000.0
 
 
 def test_relative_moves_and_defaults() -> None:
