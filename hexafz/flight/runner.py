@@ -261,7 +261,7 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
             elif t - leg_start > wp.timeout:
                 m.final_error_m = dist
                 result.reason = (f"timeout: waypoint {index + 1} not reached within "
-                                 f"{wp.timeout:g} s (still {dist:.2f} m away)")
+                                 f"{wp.timeout:.0f} s (still {dist:.2f} m away)")
                 return
         if dwell_until is not None and t >= dwell_until and panel is None:
             result.success = True

@@ -1,11 +1,11 @@
 """Compiled tables against the exact engine: nodes, the error report, the evaluation paths, files.
 
 The error report's maximum is checked against 200,000 uniform random points per table. Margin:
-the report samples every cell's centre and edge midpoints, a random point per cell and a 7 x 7
-lattice inside the 64 worst cells. Inside a cell the interpolation error of a smooth surface
-is largest at the centre to leading order, and near a maximum it falls off quadratically, so a
-lattice point at most 1/16 of the cell from the peak sees at least 1 - 4 (1/16)^2 ~ 98.4 % of
-it; we allow 5 %. (Measured over the ten original and project tables, both semantics: the
+the report samples every cell's centre and edge midpoints, a random point per cell and a 5 x 5
+interior lattice (spacing 1/6 of the cell) inside up to 512 worst cells, then zooms in on the
+maximum. Inside a cell the interpolation error of a smooth surface is largest at the centre to
+leading order, and near a maximum it falls off quadratically, so a lattice point at most 1/12
+of the cell from the peak sees at least 1 - 4 (1/12)^2 ~ 97.2 % of it; we allow 5 %. (Measured over the ten original and project tables, both semantics: the
 sampled maximum never exceeded 0.98 of the reported one.)
 """
 

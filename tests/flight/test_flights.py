@@ -45,12 +45,22 @@ def _fly(mission: Mission, out: Path, fcs: FlightControllers, **kw: object) -> d
     return summary
 
 
-@pytest.mark.parametrize("name", ["smoke", "table2-long-flight", "table3-short-flight",
-                                  "hard-heavy-windy"])
+#: regression fences per mission: (longest flight, s; largest swing, deg), about 25 % above
+#: the flight time and 10 degrees above the swing measured when the sets were last tuned
+#: (12.4 s / 21 deg, 65.2 s / 32 deg, 36.5 s / 40 deg, 45.2 s / 26 deg). A change that flies
+#: slower or swings more has to move these on purpose.
+FENCES = {"smoke": (16.0, 31.0), "table2-long-flight": (82.0, 42.0),
+          "table3-short-flight": (46.0, 50.0), "hard-heavy-windy": (57.0, 36.0)}
+
+
+@pytest.mark.parametrize("name", list(FENCES))
 def test_mission_succeeds(name: str, tmp_path: Path, project_controllers: FlightControllers) -> None:
     mission = load_mission(MISSIONS / f"{name}.yaml")
     s = _fly(mission, tmp_path, project_controllers)
     assert s["success"] is True and s["crashed"] is False, s["reason"]
+    longest, widest = FENCES[name]
+    assert float(s["sim_time_s"]) <= longest  # type: ignore[arg-type]
+    assert max(w["max_swing_deg"] for w in s["waypoints"]) <= widest  # type: ignore[union-attr]
     assert set(s) >= SUMMARY_KEYS
     wps = s["waypoints"]
     assert isinstance(wps, list) and len(wps) == len(mission.waypoints)
@@ -78,22 +88,34 @@ def test_telemetry_at_the_control_rate(tmp_path: Path,
     assert times[-1] == pytest.approx(float(s["sim_time_s"]), abs=0.11)  # type: ignore[arg-type]
 
 
-def _constant_stabz(tmp_path: Path) -> Path:
-    """The project's sets with every stabZ rule producing ZERO: a constant throttle."""
+def _constant(tmp_path: Path, name: str = "stabZ", output: str = "Othrottle") -> Path:
+    """The project's sets with every rule of one controller producing ZERO: a constant."""
     fz = tmp_path / "fz"
     shutil.copytree(FZ, fz)
-    rules = fz / "HexaPlus_r_stabZ.fz"
+    rules = fz / f"HexaPlus_r_{name}.fz"
     lines = []
     for line in rules.read_text(encoding="utf-8").splitlines():
         if " then " in line:
-            line = line.split(" then ")[0] + " then Othrottle is ZERO"
+            line = line.split(" then ")[0] + f" then {output} is ZERO"
         lines.append(line)
     rules.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return fz
 
 
+@pytest.mark.parametrize(("name", "output"), [("stabX", "Oroll"), ("stabY", "Opitch"),
+                                              ("stab_yaw", "Oyaw"), ("hnav", "Opitch_nav")])
+def test_every_controller_is_in_the_loop(tmp_path: Path, name: str, output: str) -> None:
+    # the hard mission needs all five: a constant roll or pitch law loses the attitude, a
+    # constant yaw law never faces the goal (the sequential priority waits for it), a
+    # constant hnav never moves
+    fcs = load_flight_controllers(_constant(tmp_path, name, output), Semantics.STANDARD)
+    s = _fly(load_mission(MISSIONS / "hard-heavy-windy.yaml"), tmp_path / "run", fcs)
+    assert s["success"] is False
+    assert not all(w["reached"] for w in s["waypoints"])  # type: ignore[union-attr]
+
+
 def test_constant_stabz_cannot_fly_the_mission(tmp_path: Path) -> None:
-    fz = _constant_stabz(tmp_path)
+    fz = _constant(tmp_path)
     fcs = load_flight_controllers(fz, Semantics.STANDARD)
     table = fcs.tables["stabZ"].values
     assert abs(table).max() < 1e-12  # the centroid of ZERO, to rounding
@@ -112,7 +134,7 @@ def test_cli_exit_codes_and_files(tmp_path: Path) -> None:
     assert r.exit_code == 0, r.output
     assert {"telemetry.csv", "summary.json", "trajectory.png", "timeseries.png"} <= {
         p.name for p in good.iterdir()}
-    fz = _constant_stabz(tmp_path)
+    fz = _constant(tmp_path)
     mission = tmp_path / "m.yaml"
     text = (MISSIONS / "smoke.yaml").read_text(encoding="utf-8")
     mission.write_text(text + f"controllers: {fz}\n", encoding="utf-8")

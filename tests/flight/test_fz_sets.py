@@ -6,6 +6,7 @@ so the diff shows the surface moving; an accidental one fails here.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -40,4 +41,7 @@ def test_a_moved_set_is_caught(tmp_path: Path) -> None:
                                   "--resolution", "41", "--compare",
                                   str(FZ / "surfaces" / "stabZ.csv"), "--tolerance", "1e-9"])
     assert r.exit_code == 1
-    assert "uavZ_error" in r.output + (r.stderr if r.stderr_bytes else "")
+    assert "surface moved beyond 1e-09" in r.stderr
+    # each moved point is named: the output, where, the baseline's value and the new one
+    assert re.search(r"Othrottle at uavZ_error=\S+, speed_uavZ=\S+: baseline \S+, now \S+",
+                     r.stderr)
