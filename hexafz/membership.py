@@ -103,11 +103,6 @@ def membership(shape: Shape, x: FloatArray, semantics: Semantics = Semantics.STA
     raise ValueError(f"unknown shape kind '{k}'")
 
 
-def membership1(shape: Shape, x: float, semantics: Semantics = Semantics.STANDARD) -> float:
-    """Scalar convenience wrapper around :func:`membership`."""
-    return float(membership(shape, np.array([x]), semantics)[0])
-
-
 def is_piecewise_linear(shape: Shape) -> bool:
     return shape.kind in PIECEWISE_LINEAR
 
@@ -128,17 +123,3 @@ def peak(shape: Shape) -> float:
     if shape.kind == "sigmoid":
         return p[1]
     return p[0] if p else 0.0
-
-
-def discontinuities(shape: Shape) -> tuple[float, ...]:
-    """Abscissae where the membership function jumps (vertical edges of finite sets)."""
-    trap = as_trapezoid(shape)
-    if trap is None:
-        return (shape.params[0],) if shape.kind == "singleton" else ()
-    a, b, c, d = trap
-    out: list[float] = []
-    if a == b and math.isfinite(a):
-        out.append(a)
-    if c == d and math.isfinite(d):
-        out.append(d)
-    return tuple(out)

@@ -205,12 +205,6 @@ class Controller:
                 return i
         raise KeyError(name)
 
-    def output_index(self, name: str) -> int:
-        for i, v in enumerate(self.outputs):
-            if v.name == name:
-                return i
-        raise KeyError(name)
-
     def output_default(self, index: int) -> float:
         """The value output ``index`` takes when no rule fires."""
         declared = self.outputs[index].default

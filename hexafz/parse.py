@@ -7,7 +7,6 @@ exactly, reports each broken line once at its own line:column, and keeps every g
 
 from __future__ import annotations
 
-import math
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -426,7 +425,3 @@ class _Builder:
         if tree.data == "or_expr":
             return ast.OrExpr(items, span)
         raise AssertionError(f"unexpected expression {tree.data}")
-
-
-def is_finite(number: ast.Number) -> bool:
-    return math.isfinite(number.value)

@@ -109,14 +109,6 @@ class SourceFile:
         end_line, end_col = self.position(max(start, end))
         return Span(self.path, line, col, end_line, end_col)
 
-    def line_span(self, line: int) -> Span:
-        text = self.line_text(line)
-        return Span(self.path, line, 1, line, len(text) + 1)
-
-    def end_span(self) -> Span:
-        line, col = self.position(len(self.text))
-        return Span(self.path, line, col, line, col)
-
     def snippet(self, span: Span) -> str:
         """The span's first line with a caret line under it."""
         text = self.line_text(span.line)

@@ -58,15 +58,8 @@ class Airframe:
         return self.thrust_constant * self.omega_max**2
 
     @property
-    def min_rotor_thrust(self) -> float:
-        return self.thrust_constant * self.omega_min**2
-
-    @property
     def max_total_thrust(self) -> float:
         return 6.0 * self.max_rotor_thrust
-
-    def thrust_to_weight(self, extra_mass: float = 0.0, g: float = STANDARD_GRAVITY) -> float:
-        return self.max_total_thrust / ((self.mass + extra_mass) * g)
 
     def hover_command(self, extra_mass: float = 0.0, g: float = STANDARD_GRAVITY) -> float:
         """Command u (same on all six rotors) whose thrust balances the weight of
