@@ -5,8 +5,9 @@ the report samples every cell's centre and edge midpoints, a random point per ce
 interior lattice (spacing 1/6 of the cell) inside up to 512 worst cells, then zooms in on the
 maximum. Inside a cell the interpolation error of a smooth surface is largest at the centre to
 leading order, and near a maximum it falls off quadratically, so a lattice point at most 1/12
-of the cell from the peak sees at least 1 - 4 (1/12)^2 ~ 97.2 % of it; we allow 5 %. (Measured over the ten original and project tables, both semantics: the
-sampled maximum never exceeded 0.98 of the reported one.)
+of the cell from the peak sees at least 1 - 4 (1/12)^2 ~ 97.2 % of it; we allow 5 %.
+(Measured over the ten original and project tables, both semantics: the sampled maximum never
+exceeded 0.98 of the reported one.)
 """
 
 from __future__ import annotations
