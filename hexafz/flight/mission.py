@@ -8,6 +8,8 @@ Schema (every key but ``waypoints`` optional; units SI, angles in degrees only w
     start: [0, 0, 0]                    # m, world ENU; or {position: [...], yaw: rad}
     payload: {mass: 0.3, cable_length: 1.0, model: elastic}   # rigid | elastic | none
     wind: {speed: 2.0, direction: 90, gust: 1.0}   # m/s; degrees the wind blows FROM
+    sensors: {gps: {noise_std: 0.05}}   # optional: gps, euler, accelerometer (rate Hz,
+                                        # noise_std, bias) over the scene's
                                                    # (compass: 0 north, 90 east); gust std
     priority: sequential                # sequential (chapter Fig. 7) | simultaneous
     semantics: standard                 # standard | legacy (the original library's)
@@ -34,7 +36,7 @@ import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from hexafz.sim.scene import PAYLOAD_MODELS, Payload, Scene, Wind, load_scene
+from hexafz.sim.scene import PAYLOAD_MODELS, Payload, Scene, SensorsSpec, Wind, load_scene, sensor_spec
 from hexafz.yamlio import ConfigError, Section, load_yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -125,8 +127,9 @@ def load_mission(path: str | Path) -> Mission:
 
     payload = _payload(root.section("payload"), scene.payload)
     wind = _wind(root.section("wind"), scene.wind)
-    scene = replace(scene, payload=payload, wind=wind, start_position=(start[0], start[1],
-                    start[2]), start_yaw=start_yaw)
+    sensors = _sensors(root.section("sensors"), scene.sensors)
+    scene = replace(scene, payload=payload, wind=wind, sensors=sensors,
+                    start_position=(start[0], start[1], start[2]), start_yaw=start_yaw)
     problem = scene.start_problem()
     if problem is not None:
         raise root.error("start", problem)
@@ -197,6 +200,16 @@ def _wind(sec: Section, default: Wind) -> Wind:
     rad = math.radians(direction)
     steady = (-speed * math.sin(rad), -speed * math.cos(rad), 0.0)
     return Wind(steady=steady, gust_std=(gust, gust, 0.5 * gust), gust_time_constant=tau)
+
+
+def _sensors(sec: Section, default: SensorsSpec) -> SensorsSpec:
+    """The scene's GPS, Euler and accelerometer specs, with what the mission changes."""
+    spec = replace(default,
+                   gps=sensor_spec(sec.section("gps"), default.gps),
+                   euler=sensor_spec(sec.section("euler"), default.euler),
+                   accelerometer=sensor_spec(sec.section("accelerometer"), default.accelerometer))
+    sec.done()
+    return spec
 
 
 def _waypoints(root: Section, start: tuple[float, ...], scene: Scene) -> tuple[Waypoint, ...]:

@@ -317,7 +317,8 @@ def _wind(sec: Section) -> Wind:
     return wind
 
 
-def _sensor(sec: Section, default: SensorSpec) -> SensorSpec:
+def sensor_spec(sec: Section, default: SensorSpec) -> SensorSpec:
+    """One sensor's rate, noise and bias from a section; absent keys keep ``default``."""
     spec = SensorSpec(
         rate=sec.optional_number("rate", default.rate, minimum=0.0, exclusive_minimum=True),
         noise_std=sec.number("noise_std", default.noise_std, minimum=0.0),
@@ -338,9 +339,9 @@ def _sensors(sec: Section) -> SensorsSpec:
     )
     cam_sec.done()
     spec = SensorsSpec(
-        gps=_sensor(sec.section("gps"), SensorSpec()),
-        euler=_sensor(sec.section("euler"), SensorSpec()),
-        accelerometer=_sensor(sec.section("accelerometer"), SensorSpec()),
+        gps=sensor_spec(sec.section("gps"), SensorSpec()),
+        euler=sensor_spec(sec.section("euler"), SensorSpec()),
+        accelerometer=sensor_spec(sec.section("accelerometer"), SensorSpec()),
         camera=camera,
     )
     sec.done()

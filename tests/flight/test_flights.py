@@ -47,10 +47,11 @@ def _fly(mission: Mission, out: Path, fcs: FlightControllers, **kw: object) -> d
 
 #: regression fences per mission: (longest flight, s; largest swing, deg), about 25 % above
 #: the flight time and 10 degrees above the swing measured when the sets were last tuned
-#: (12.4 s / 21 deg, 65.2 s / 32 deg, 36.5 s / 40 deg, 45.2 s / 26 deg). A change that flies
-#: slower or swings more has to move these on purpose.
+#: (12.4 s / 21 deg, 65.2 s / 32 deg, 36.5 s / 40 deg, 45.2 s / 26 deg, 45.4 s / 27 deg). A
+#: change that flies slower or swings more has to move these on purpose.
 FENCES = {"smoke": (16.0, 31.0), "table2-long-flight": (82.0, 42.0),
-          "table3-short-flight": (46.0, 50.0), "hard-heavy-windy": (57.0, 36.0)}
+          "table3-short-flight": (46.0, 50.0), "hard-heavy-windy": (57.0, 36.0),
+          "hard-noisy-sensors": (57.0, 37.0)}
 
 
 @pytest.mark.parametrize("name", list(FENCES))

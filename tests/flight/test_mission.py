@@ -52,6 +52,8 @@ BAD = [
     ("name: t\nwaypoints:\n  - position: [0, 0, 1]\n  bad: [\n", None, "YAML"),
     ("- just\n- a list\n", 1, "expected a mapping at top level"),
     ("name: t\nx: &a [*a]\nwaypoints:\n  - position: [0, 0, 1]\n", 2, "recursive anchor"),
+    ("name: t\nsensors: {gps: {noise: 0.1}}\nwaypoints:\n  - position: [0, 0, 1]\n", 2,
+     "sensors.gps.noise: unknown key"),
     ("name: t\nstart: [0, 0, 0]\npayload: {mass: 0.3, model: rigid}\nwaypoints:\n"
      "  - position: [0, 0, 1]\n", 2, "start: a rigid payload"),
 ]
