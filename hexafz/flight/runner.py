@@ -186,8 +186,7 @@ def _fly_loop(mission: Mission, options: FlyOptions, sim: Simulation, fc: Flight
         ticks += 1
         if fault is not None:
             result.crashed = fault.kind in ("crash", "flipped", "non-finite")
-            result.reason = (fault.reason if fault.reason.startswith(fault.kind)
-                             else f"{fault.kind}: {fault.reason}")
+            result.reason = str(fault)
             _row(telemetry, sim, fc, index, commands, r.gps)
             return
         if ticks % k_outer:

@@ -80,14 +80,15 @@ _GEAR_AZIMUTHS: Final = tuple(math.radians(a) for a in (45.0, 135.0, 225.0, 315.
 
 @dataclass(frozen=True)
 class Fault:
-    """Why a run ended. kind: "crash", "flipped", "non-finite" or "out-of-bounds"."""
+    """Why a run ended. kind: "crash", "flipped", "non-finite" or "out-of-bounds"; reason:
+    what happened, without the kind (``str(fault)`` joins them: "crash: hit ground at ...")."""
 
     kind: str
     reason: str
     time: float
 
     def __str__(self) -> str:
-        return self.reason
+        return f"{self.kind}: {self.reason}"
 
 
 class VehicleState(NamedTuple):
@@ -510,7 +511,7 @@ class Simulation:
         for i, u in enumerate(commands):
             u = float(u)
             if not math.isfinite(u):
-                return self._set_fault("non-finite", f"non-finite rotor command {i}: {u}")
+                return self._set_fault("non-finite", f"rotor command {i} is not finite: {u}")
             u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
             w = math.sqrt(u) * wmax
             wc[i] = wmin if w < wmin else (wmax if w > wmax else w)
@@ -648,7 +649,7 @@ class Simulation:
             qx, qy = q[0], q[1]
             s = px + py + pz + v[0] + v[1] + v[2] + w[0] + w[1] + w[2] + pp[2] + pv[2]
             if s - s != 0.0:  # NaN or infinity anywhere makes this NaN
-                fault = ("non-finite", "non-finite state")
+                fault = ("non-finite", "the state is not finite")
                 break
             if not (lo0 <= px <= hi0 and lo1 <= py <= hi1 and lo2 <= pz <= hi2):
                 fault = ("out-of-bounds",
@@ -658,7 +659,7 @@ class Simulation:
             if cos_tilt < cos_tilt_max:
                 tilt = math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt))))
                 limit = math.degrees(math.acos(cos_tilt_max))
-                fault = ("flipped", f"flipped: tilt {tilt:.0f}° > {limit:.0f}°")
+                fault = ("flipped", f"tilt {tilt:.0f}° > {limit:.0f}°")
                 break
             top = near.get((floor(px), floor(py))) if near else None
             if pz < ground_near or (top is not None and pz < top):
@@ -667,11 +668,11 @@ class Simulation:
                         continue
                     if c[2] == ground:
                         if -v_prev[2] > crash_speed:
-                            fault = ("crash", f"crash: hit ground at {-v_prev[2]:.1f} m/s")
+                            fault = ("crash", f"hit ground at {-v_prev[2]:.1f} m/s")
                             break
                     elif c[2] == obstacles:
                         speed = sqrt(v_prev[0] ** 2 + v_prev[1] ** 2 + v_prev[2] ** 2)
-                        fault = ("crash", f"crash: hit obstacle at ({px:.1f}, {py:.1f}, "
+                        fault = ("crash", f"hit obstacle at ({px:.1f}, {py:.1f}, "
                                           f"{pz:.1f}), {speed:.1f} m/s")
                         break
                 if fault is not None:

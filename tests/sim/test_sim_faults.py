@@ -21,7 +21,7 @@ def test_hard_ground_hit_is_a_crash(default_scene: Scene) -> None:
     with Simulation(scene) as sim:
         _run(sim, [0.0] * 6, 3.0)
         assert sim.fault is not None and sim.fault.kind == "crash"
-        assert sim.fault.reason.startswith("crash: hit ground at ")
+        assert str(sim.fault).startswith("crash: hit ground at ")
         speed = float(sim.fault.reason.split()[-2])
         assert 8.0 < speed < 10.5  # free fall from ~4.95 m (less drag and idle thrust)
         t = sim.time
@@ -48,7 +48,7 @@ def test_flip_past_limit(default_scene: Scene) -> None:
         u = sim.hover_command()
         _run(sim, [u, u - 0.2, u - 0.2, u, u + 0.2, u + 0.2], 3.0)
         assert sim.fault is not None and sim.fault.kind == "flipped"
-        assert sim.fault.reason.startswith("flipped: tilt ")
+        assert str(sim.fault).startswith("flipped: tilt ")
         assert sim.fault.reason.endswith("> 80°")
 
 
@@ -59,7 +59,7 @@ def test_leaving_bounds(default_scene: Scene) -> None:
     with Simulation(scene) as sim:
         _run(sim, [0.8] * 6, 5.0)
         assert sim.fault is not None and sim.fault.kind == "out-of-bounds"
-        assert sim.fault.reason.startswith("left world bounds")
+        assert str(sim.fault).startswith("out-of-bounds: left world bounds")
         assert sim.state().position[2] > 6.0
 
 
@@ -78,7 +78,7 @@ def test_non_finite_state_is_a_fault(default_scene: Scene) -> None:
     scene = open_field(with_payload(default_scene, "rigid"), wind=wind)
     with Simulation(scene) as sim:
         fault = sim.step([sim.hover_command()] * 6, n_steps=5)
-        assert fault is not None and fault.reason == "non-finite state"
+        assert fault is not None and str(fault) == "non-finite: the state is not finite"
 
 
 def test_hitting_an_obstacle_is_a_crash(default_scene: Scene) -> None:
@@ -89,7 +89,7 @@ def test_hitting_an_obstacle_is_a_crash(default_scene: Scene) -> None:
     with Simulation(scene) as sim:
         _run(sim, [sim.hover_command()] * 6, 5.0)  # the wind blows it into the box
         assert sim.fault is not None and sim.fault.kind == "crash"
-        assert sim.fault.reason.startswith("crash: hit obstacle")
+        assert str(sim.fault).startswith("crash: hit obstacle")
         assert 1.0 < sim.state().position[0] < 2.5
 
 
