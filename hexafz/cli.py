@@ -46,7 +46,7 @@ def check_cmd(paths: tuple[str, ...], inputs: str | None, outputs: str | None,
               fmt: str | None, strict: bool | None, select: str | None, ignore: str | None,
               list_codes: bool, output: str | None) -> None:
     """Check .fz controllers: a file (siblings found beside it), a directory, or several."""
-    from hexafz.lint import LintConfigError, _codes, find_config, lint
+    from hexafz.lint import LintConfigError, code_prefixes, find_config, lint
 
     if list_codes:
         click.echo(_list_codes(), nl=False)
@@ -55,8 +55,8 @@ def check_cmd(paths: tuple[str, ...], inputs: str | None, outputs: str | None,
         raise UserError("no path given: hexafz check PATH ... (a .fz file or a directory)")
     try:
         config, _ = find_config()
-        chosen = _codes(select, "--select") if select is not None else config.select
-        skipped = _codes(ignore, "--ignore") if ignore is not None else config.ignore
+        chosen = code_prefixes(select, "--select") if select is not None else config.select
+        skipped = code_prefixes(ignore, "--ignore") if ignore is not None else config.ignore
     except LintConfigError as exc:
         raise UserError(str(exc)) from None
     fmt = fmt or config.format

@@ -46,7 +46,7 @@ class LintConfigError(ValueError):
 CONFIG_KEYS = ("select", "ignore", "strict", "format")
 
 
-def _codes(value: object, where: str = "--select/--ignore") -> tuple[str, ...]:
+def code_prefixes(value: object, where: str = "--select/--ignore") -> tuple[str, ...]:
     """Code prefixes from "E1,W4" or ["E1", "W4"]; each must start at least one code."""
     if isinstance(value, str):
         items = [v.strip() for v in value.split(",")]
@@ -101,8 +101,8 @@ def _read_config(path: Path) -> LintConfig:
         raise LintConfigError(f"{path}: [tool.hexafz] format: {fmt!r} is not one of "
                               f"{', '.join(FORMATS)}")
     return LintConfig(
-        select=_codes(section.get("select", []), f"{path}: [tool.hexafz] select"),
-        ignore=_codes(section.get("ignore", []), f"{path}: [tool.hexafz] ignore"),
+        select=code_prefixes(section.get("select", []), f"{path}: [tool.hexafz] select"),
+        ignore=code_prefixes(section.get("ignore", []), f"{path}: [tool.hexafz] ignore"),
         strict=strict, format=str(fmt))
 
 
